@@ -84,8 +84,8 @@ damping = [100.0, 100.0, 200.0]
 [[mounts]]
 name = "b"
 position = [-0.3, -0.2, -0.1]
-stiffness = [1e5, 1e5, 2e5]
-damping = [100.0, 100.0, 200.0]
+stiffness = {p = 1e5, q = 1e5}
+damping = {p = 100.0, q = 100.0}
 [mounts.axes.r]
 model = "hydraulic"
 preset = "mount_D"

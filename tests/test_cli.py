@@ -50,3 +50,12 @@ def test_top_level_flags(argv, capsys):
         main(argv)
     assert exc.value.code == 0
     assert "activemount" in capsys.readouterr().out
+
+
+def test_top_level_help_describes_the_package(capsys):
+    from activemount.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert "mounting systems" in out and "activemount study" in out and "Command line:" not in out

@@ -23,7 +23,19 @@ def test_optimize_shipped_spec_json_and_png(tmp_path, capsys):
     assert c["tra_angle"] <= 10.0 + 1e-6 and c["static_deflection"] <= 8.0 + 1e-6
     # (the optimum itself depends on the starts; the requirements are what must hold)
     assert 0.0 < out["objectives"]["decoupling[roll]"] <= 100.0
-    assert png.stat().st_size > 10_000 and "[[mounts]]" in frag.read_text()
+    assert png.stat().st_size > 10_000
+    # --system-out: a complete system file with every optimised value, the hydraulic axis kept
+    import activemount as am
+
+    written = am.load_system(frag)
+    original = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+    engine = written.mounts[0]
+    assert engine.elements[1].k == pytest.approx(out["variables"]["engine.stiffness.q"], rel=1e-15)
+    assert engine.elements[2] == original.mounts[0].elements[2]  # the hydraulic element, unchanged
+    assert written.mounts[2].orientation_deg[0] == pytest.approx(out["variables"]["front.orientation.x"], rel=1e-15)
+    rc = main(["modes", str(frag), "--json"])
+    modes = json.loads(capsys.readouterr().out)
+    assert rc == 0 and len(modes["internal_modes"]) == 1
 
 
 @pytest.mark.timeout(120)

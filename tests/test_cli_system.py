@@ -68,3 +68,29 @@ def test_bad_system_file_one_line_exit_2(tmp_path, capsys, content, match):
 def test_bad_arguments(capsys, argv):
     rc, _out, err = run_cli(capsys, *argv)
     assert rc == 2 and err.count("\n") == 1, err
+
+
+def test_frf_table_only_when_asked_or_nothing_else_requested(capsys, tmp_path):
+    png = tmp_path / "frf.png"
+    rc, out, _ = run_cli(capsys, "frf", SYS, "--output", "engine_Fr", "--points", "400", "--png", str(png))
+    assert rc == 0 and png.stat().st_size > 5000
+    assert out.count("\n") == 1 and str(png) in out, "with --png the 400-row table is not printed"
+    rc, out, _ = run_cli(capsys, "frf", SYS, "--output", "engine_Fr", "rx", "--points", "5", "--png", str(png),
+                         "--table")
+    lines = out.splitlines()
+    assert rc == 0 and len(lines) == 3 + 5
+    # units: per N m of torque, the force in N and the rotation in rad
+    assert "(N/(N m))" in lines[2] and "(rad/(N m))" in lines[2] and "T (N m)" in lines[0]
+    rc, out, _ = run_cli(capsys, "frf", SYS, "--output", "engine_Fr", "--points", "5")
+    assert rc == 0 and len(out.splitlines()) == 3 + 5, "no other output requested: the table"
+    f = np.geomspace(0.5, 200.0, 5)  # the default band
+    np.testing.assert_allclose([float(ln.split()[0]) for ln in out.splitlines()[3:]], f, atol=5e-4)
+    ref = np.abs(np.asarray(am.load_system(SYS).frf(f, outputs=["engine_Fr"]).frdata)[0, 0])
+    np.testing.assert_allclose([float(ln.split()[1]) for ln in out.splitlines()[3:]], ref, rtol=1e-5)
+
+
+def test_frf_json_carries_units(capsys):
+    rc, out, _ = run_cli(capsys, "frf", str(REPO / "systems" / "powertrain_1active_3passive.toml"), "--output",
+                         "engine_Fr", "engine_x_A", "engine_p_1", "--input", "engine_u", "--points", "3", "--json")
+    d = json.loads(out)
+    assert rc == 0 and [r["unit"] for r in d["responses"]] == ["N/m", "m/m", "Pa/m"]

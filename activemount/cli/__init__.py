@@ -16,6 +16,12 @@ from ..errors import ActiveMountError
 
 __all__ = ["main", "COMMAND_MODULES"]
 
+#: What ``activemount --help`` says first.
+DESCRIPTION = ("Passive and active engine mounts and 6-DOF powertrain mounting systems: modes and decoupling, "
+               "transmitted forces, controller design, layout optimisation and robustness sweeps. Start with "
+               "'activemount study' (a full report on the shipped powertrain with an active mount) or "
+               "'activemount study SYSTEM.toml'; 'activemount COMMAND --help' describes each command.")
+
 #: Modules (relative to this package) that each register one or more commands.
 COMMAND_MODULES = ["stiffness", "system", "fit", "design", "study", "simulate", "sweep"]
 
@@ -27,7 +33,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser():
-    parser = _Parser(prog="activemount", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="activemount", description=DESCRIPTION)
     from .. import __version__
 
     parser.add_argument("--version", action="version", version=f"activemount {__version__}")

@@ -33,7 +33,9 @@ def add_parser(sub):
     p.add_argument("--starts", type=int, help="local starts (overrides the file)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--png", metavar="FILE", help="write the Pareto front / requirement plot to FILE")
-    p.add_argument("--system-out", metavar="FILE", help="write the optimised layout's mounts as a TOML fragment")
+    p.add_argument("--system-out", metavar="FILE",
+                   help="write the optimised layout as a complete system file (with the constraints as its "
+                   "requirements), for activemount study and modes")
     p.set_defaults(func=run_optimize)
 
 
@@ -67,21 +69,6 @@ def _output(res, spec, args, text):
         sys.stdout.write(text + "\n")
 
 
-def _mounts_toml(system):
-    lines = []
-    for m in system.mounts:
-        lines += ["[[mounts]]", f'name = "{m.name}"', f"position = {[float(v) for v in m.position]}",
-                  f"orientation_deg = {[float(v) for v in m.orientation_deg]}"]
-        ks = [getattr(e, "k", None) for e in m.elements]
-        if all(k is not None for k in ks):
-            lines.append(f"stiffness = {[float(k) for k in ks]}")
-            lines.append(f"damping = {[float(e.c) for e in m.elements]}")
-        else:
-            lines.append("# non-Voigt elements: keep their [mounts.axes] tables from the original file")
-        lines.append("")
-    return "\n".join(lines)
-
-
 def run_optimize(args):
     from ..io.specs import load_optimization_spec
     from ..validation import check
@@ -91,8 +78,15 @@ def run_optimize(args):
     spec = load_optimization_spec(args.file)
     res = spec.run(method=args.method, starts=args.starts)
     if args.system_out:
-        with open(args.system_out, "w") as fh:
-            fh.write(f"# optimised mounts of {spec.system.name} from {args.file}\n" + _mounts_toml(res.system))
+        from ..io.system import write_system
+
+        header = [f"The optimised layout of {spec.system.name}: written by `activemount optimize {args.file}`.",
+                  "A complete system file (activemount study / modes read it); the optimisation's constraints",
+                  "are its [[requirements]], checked by `activemount study`.",
+                  f"{'feasible' if res.feasible else 'INFEASIBLE'}; optimised variables (initial -> optimum):"]
+        header += [f"  {n}: {a:.6g} -> {b:.6g}" for n, a, b in zip(res.variable_names, res.x_initial, res.x)]
+        write_system(res.system, args.system_out, header=header, requirements=res.constraints, static=spec.static,
+                     description=f"optimised layout of {spec.system.name} ({args.file})")
     _output(res, spec, args, f"{spec.system.name}: layout optimisation\n{res.summary()}")
     if not res.feasible:
         sys.stderr.write(f"activemount: {res.message}\n")

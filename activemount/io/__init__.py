@@ -7,7 +7,8 @@ turns files into their objects and back:
 * :mod:`~activemount.io.files`: the one TOML reader and the one CSV reader
   (regular files only, bounded sizes, UTF-8, one error format);
 * :mod:`~activemount.io.system`: system files into
-  :class:`~activemount.system.MountingSystem`;
+  :class:`~activemount.system.MountingSystem` and back;
+* :mod:`~activemount.io.requirements`: requirements of a mounting system;
 * :mod:`~activemount.io.elements`: element tables and the element-model registry;
 * :mod:`~activemount.io.design`: controller design files and the plant-factory registry;
 * :mod:`~activemount.io.specs`: sweep and layout-optimisation specifications;
@@ -20,7 +21,8 @@ from .._lazy import lazy_exports
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".files": ["read_toml", "read_csv", "read_text", "CsvTable"],
-    ".system": ["load_system", "system_from_dict"],
+    ".system": ["load_system", "system_from_dict", "system_to_dict", "write_system"],
+    ".requirements": ["load_requirements", "Requirements"],
     ".elements": ["load_element", "element_from_spec", "register_model", "MODELS", "read_rate_table"],
     ".design": ["Design", "load_design", "run_design", "weight_from_spec", "register_plant_source",
                 "register_plant_factory", "plant_factories"],

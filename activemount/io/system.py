@@ -23,33 +23,49 @@ Format::
     name = "right"
     position = [-0.0135, 0.389, 0.203]         # m, elastic centre, reference frame
     orientation_deg = [0.0, 0.0, 0.0]          # Euler "xyz", degrees (optional)
-    stiffness = [91e3, 200e3, 512.95e3]        # N/m along local p, q, r
-    damping = [910.0, 2000.0, 198.0]           # N s/m along local p, q, r
-    [mounts.axes.r]                            # optional: replaces the Voigt element on that axis
+    stiffness = {p = 91e3, q = 200e3}          # N/m along local p, q (r: the element below)
+    damping = {p = 910.0, q = 2000.0}          # N s/m along local p, q
+    [mounts.axes.r]                            # optional: the element on that axis instead of a Voigt one
     model = "hydraulic"
     preset = "mount_D"
     # [mounts.base] overrides [base] for this mount
 
-``stiffness``/``damping`` may be left out when all three axes are given in
-``axes``.  Every problem is a :class:`~activemount.errors.SystemFileError`
-naming the file and the key.
+    [[mounts]]
+    name = "left"
+    position = [-0.3, 0.39, 0.2]
+    stiffness = [91e3, 200e3, 512.95e3]        # N/m along local p, q, r: three Voigt elements
+    damping = [910.0, 2000.0, 198.0]           # N s/m
+
+``stiffness``/``damping`` give the Voigt rates of the axes without an element
+table: three values (p, q, r) when no axis has one, else a table of the
+remaining axes; a value for an axis that an element table sets is an error
+(it would be ignored), and both keys are left out when all three axes have
+element tables.  ``[[requirements]]`` and ``[static]`` (see
+:mod:`activemount.io.requirements`) may follow: ``activemount study`` checks
+them.  Every problem is a :class:`~activemount.errors.SystemFileError` naming
+the file and the key.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import json
+import math
+import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ParameterError, SystemFileError
-from ..mounts.elements import VoigtElement
+from ..mounts.elements import TabulatedElement, VoigtElement
 from ..system.geometry import AXIS_NAMES
 from ..system.model import Base, BaseFRF, Mount, MountingSystem, Powertrain
 from ..validation import check
-from .elements import element_from_spec, take_keys
+from .elements import MODELS, element_from_spec, take_keys
 from .files import read_toml
 
-__all__ = ["load_system", "system_from_dict", "wrap_errors"]
+__all__ = ["load_system", "system_from_dict", "wrap_errors", "system_to_dict", "write_system", "toml_text"]
 
 
 def load_system(path):
@@ -120,10 +136,60 @@ def _base(spec, src, key):
     return Base(mass=mass, stiffness=k, damping=c)
 
 
+def _voigt_rates(ms, axes, src, key):
+    """Stiffness and damping of the axes without an element table: ``({axis: k}, {axis: c})``.
+
+    ``stiffness``/``damping`` are three values (p, q, r) when no axis has an
+    element table, else tables naming exactly the remaining axes
+    (``{p = 150e3, q = 150e3}``): a value for an axis that an element table
+    sets would be ignored, so it is an error rather than a silent no-op.
+    """
+    free = [a for a in AXIS_NAMES if a not in axes]
+    rates = {}
+    for rk, rule in (("stiffness", "N/m"), ("damping", "N s/m")):
+        value = ms.get(rk)
+        if value is None:
+            if free:
+                raise SystemFileError(f"{src}: key '{key}': missing key '{rk}' (required unless all three axes are "
+                                      "given in 'axes')")
+            rates[rk] = {}
+            continue
+        if isinstance(value, dict):
+            given = [a for a in value if a in AXIS_NAMES]
+            unknown = sorted(set(value) - set(AXIS_NAMES))
+            if unknown:
+                raise SystemFileError(f"{src}: key '{key}.{rk}.{unknown[0]}' is not an axis; axes: p, q, r")
+        else:
+            given = list(AXIS_NAMES)
+        taken = [a for a in given if a in axes]
+        if taken:
+            a = taken[0]
+            model = axes[a].get("model", "?") if isinstance(axes[a], dict) else "?"
+            example = ", ".join(f"{f} = ..." for f in free)
+            fix = f"give {rk} = {{{example}}} for the other axes only" if free else f"remove '{rk}'"
+            raise SystemFileError(
+                f"{src}: key '{key}.{rk}' gives a value for axis {a}, which [mounts.axes.{a}] (model {model!r}) "
+                f"sets with its own rates, so the value would be ignored: {fix}")
+        if isinstance(value, dict):
+            missing = [a for a in free if a not in value]
+            if missing:
+                raise SystemFileError(f"{src}: key '{key}.{rk}': missing axis '{missing[0]}' ({rule})")
+            vals = _chk(src, f"{key}.{rk}", [value[a] for a in free], shape=(len(free),), nonnegative=True)
+        else:
+            vals = _chk(src, f"{key}.{rk}", value, shape=(3,), nonnegative=True)
+        rates[rk] = dict(zip(free, (float(v) for v in vals)))
+    return rates["stiffness"], rates["damping"]
+
+
 def system_from_dict(data, source="<dict>", base_dir=None, default_name="system"):
     """Build a :class:`MountingSystem` from a parsed system-file dict."""
     src = source
-    take_keys(data, src, required=("powertrain", "mounts"), optional=("name", "description", "base"))
+    take_keys(data, src, required=("powertrain", "mounts"), optional=("name", "description", "base", "requirements",
+                                                                      "static"))
+    if "requirements" in data or "static" in data:
+        from .requirements import requirements_from_dict
+
+        requirements_from_dict(data, src)  # checked with the file; the study reads them
     name = data.get("name", default_name)
     if not isinstance(name, str):
         raise SystemFileError(f"{src}: key 'name' must be text, got {name!r}")
@@ -165,22 +231,265 @@ def system_from_dict(data, source="<dict>", base_dir=None, default_name="system"
         if not isinstance(axes, dict):
             raise SystemFileError(f"{src}: key '{key}.axes' must be a table with entries p, q, r")
         take_keys(axes, f"{src}: key '{key}.axes'", optional=AXIS_NAMES)
-        need_rates = any(a not in axes for a in AXIS_NAMES)
-        if need_rates:
-            for rk in ("stiffness", "damping"):
-                if rk not in ms:
-                    raise SystemFileError(f"{src}: key '{key}': missing key '{rk}' (required unless all three "
-                                          "axes are given in 'axes')")
-            k = _chk(src, f"{key}.stiffness", ms["stiffness"], shape=(3,), nonnegative=True)
-            c = _chk(src, f"{key}.damping", ms["damping"], shape=(3,), nonnegative=True)
+        k, c = _voigt_rates(ms, axes, src, key)
         elements = []
-        for a, ax in enumerate(AXIS_NAMES):
+        for ax in AXIS_NAMES:
             if ax in axes:
                 elements.append(element_from_spec(axes[ax], where=f"{src}: key '{key}.axes.{ax}'",
                                                   base_dir=base_dir))
             else:
-                elements.append(wrap_errors(src, f"{key}.stiffness", VoigtElement, k=k[a], c=c[a]))
+                elements.append(wrap_errors(src, f"{key}.stiffness", VoigtElement, k=k[ax], c=c[ax]))
         base = _base(ms["base"], src, f"{key}.base") if "base" in ms else default_base
         mounts.append(wrap_errors(src, key, Mount, name=mname, position=pos, orientation_deg=ori,
                             elements=tuple(elements), base=base))
     return wrap_errors(src, "mounts", MountingSystem, powertrain=powertrain, mounts=tuple(mounts), name=name)
+
+
+# ----------------------------------------------------------------------------- writing
+def _floats(a):
+    return np.asarray(a, dtype=float).tolist()
+
+
+def _element_table(element, where):
+    """File table of one non-Voigt element: ``preset`` plus the fields that differ from it, or every field."""
+    from ..mounts.active import Actuator
+    from ..mounts.presets import PRESETS
+
+    model = getattr(element, "model", None)
+    if isinstance(element, TabulatedElement):
+        return dict(model="tabulated", frequency_hz=_floats(element.frequency_hz),
+                    stiffness=_floats(element.stiffness), damping=_floats(element.damping))
+    if model not in MODELS or not dataclasses.is_dataclass(element) or model in ("voigt", "tabulated",
+                                                                                 "quasilinear"):
+        raise ParameterError(f"write_system: {where} is a {type(element).__name__} (model {model!r}), which has no "
+                             "table in system files")
+    fields = [f.name for f in dataclasses.fields(element)]
+
+    def differs(preset):
+        return [f for f in fields if getattr(element, f) != getattr(preset, f)]
+
+    candidates = sorted((len(differs(e)), n) for n, e in PRESETS.items() if type(e) is type(element))
+    table = dict(model=model)
+    keys = fields
+    if candidates and candidates[0][0] < len(fields):
+        name = candidates[0][1]
+        table["preset"] = name
+        keys = differs(PRESETS[name])
+    for f in keys:
+        v = getattr(element, f)
+        if isinstance(v, Actuator):
+            act = {a.name: float(getattr(v, a.name)) for a in dataclasses.fields(v) if getattr(v, a.name) is not None}
+            if act or "preset" in table:  # an ideal actuator is the default; against a preset say it
+                table["actuator"] = act
+        elif v is not None:
+            table[f] = float(v)
+    return table
+
+
+def _base_table(base, where):
+    if isinstance(base, Base):
+        return {"model": "mass-spring-damper", "mass": float(base.mass), "stiffness": _floats(base.stiffness),
+                "damping": _floats(base.damping)}
+    K = np.asarray(base.stiffness)
+    diag = np.einsum("fii->fi", K)
+    if not np.array_equal(K, np.einsum("fi,ij->fij", diag, np.eye(3))):
+        raise ParameterError(f"write_system: {where}: a base FRF with coupled (non-diagonal) stiffness has no table "
+                             "in system files (they hold the diagonal x, y, z only)")
+    return {"model": "frf", "frequency_hz": _floats(base.frequency_hz), "stiffness_re": _floats(diag.real),
+            "stiffness_im": _floats(diag.imag)}
+
+
+def system_to_dict(system, requirements=None, static=None, description=None):
+    """The system-file dict of a :class:`MountingSystem` (what :func:`system_from_dict` reads back).
+
+    Every mount is written with its position, orientation, the Voigt rates of
+    its Voigt axes and an element table for each other axis (a preset with
+    the parameters that differ from it, or every parameter), and its base.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    requirements : sequence of Constraint, optional
+        Written as ``[[requirements]]`` (checked by ``activemount study``).
+    static : StaticLoad, optional
+        Load case of the static-deflection requirement, written as ``[static]``.
+    description : str, optional
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    ParameterError
+        For an element or base that system files cannot describe (a custom
+        element model, a base FRF with coupled axes).
+    """
+    from ..system.model import MountingSystem
+
+    if not isinstance(system, MountingSystem):
+        raise ParameterError(f"system_to_dict: parameter 'system' must be a MountingSystem, got "
+                             f"{type(system).__name__}")
+    pt = system.powertrain
+    out = {"name": system.name}
+    if description:
+        out["description"] = str(description)
+    out["powertrain"] = {"mass": float(pt.mass), "inertia": _floats(pt.inertia), "cg": _floats(pt.cg),
+                         "crank_axis": _floats(pt.crank_axis)}
+    mounts = []
+    for m in system.mounts:
+        md = {"name": m.name, "position": _floats(m.position), "orientation_deg": _floats(m.orientation_deg)}
+        voigt = {a: e for a, e in zip(AXIS_NAMES, m.elements) if type(e) is VoigtElement}
+        if len(voigt) == 3:
+            md["stiffness"] = [float(e.k) for e in voigt.values()]
+            md["damping"] = [float(e.c) for e in voigt.values()]
+        elif voigt:
+            md["stiffness"] = {a: float(e.k) for a, e in voigt.items()}
+            md["damping"] = {a: float(e.c) for a, e in voigt.items()}
+        axes = {a: _element_table(e, f"element {m.name}_{a}") for a, e in zip(AXIS_NAMES, m.elements)
+                if a not in voigt}
+        if axes:
+            md["axes"] = axes
+        if m.base is not None:
+            md["base"] = _base_table(m.base, f"mount {m.name!r} base")
+        mounts.append(md)
+    out["mounts"] = mounts
+    if static is not None:
+        out["static"] = {"torque_nm": float(static.torque_nm), "gravity": _floats(static.gravity)}
+    if requirements:
+        out["requirements"] = [_requirement_table(c) for c in requirements]
+    return out
+
+
+def _requirement_table(c):
+    q = c.quantity
+    t = {"quantity": q.name}
+    if q.mode is not None:
+        t["mode"] = q.mode
+    if q.frequency_hz is not None:
+        t["frequency_hz"] = float(q.frequency_hz)
+    for b in ("lower", "upper"):
+        if getattr(c, b) is not None:
+            t[b] = float(getattr(c, b))
+    return t
+
+
+def _toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)  # the shortest text that reads back as the same float
+    if isinstance(v, str):
+        return json.dumps(v)  # JSON's escapes are valid TOML basic-string escapes
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_toml_key(k)} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    raise ParameterError(f"toml_text: value {v!r} of type {type(v).__name__} has no TOML form")
+
+
+def _toml_key(k):
+    return k if k.replace("_", "").replace("-", "").isalnum() and k.isascii() else json.dumps(k)
+
+
+#: Keys whose table values are written inline (``stiffness = {p = ..., q = ...}``), not as ``[sections]``.
+_INLINE = frozenset({"stiffness", "damping", "actuator"})
+
+
+def _toml_table(d, prefix, lines):
+    """Plain keys first, then sub-tables ``[prefix.key]`` and arrays of tables ``[[prefix.key]]``."""
+    def is_tables(v):
+        return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
+
+    def section(k, v):
+        return (isinstance(v, dict) and k not in _INLINE) or is_tables(v)
+
+    for k, v in d.items():
+        if not section(k, v):
+            lines.append(f"{_toml_key(k)} = {_toml_value(v)}")
+    for k, v in d.items():
+        if section(k, v):
+            name = f"{prefix}.{_toml_key(k)}" if prefix else _toml_key(k)
+            for item in (v if is_tables(v) else [v]):
+                if is_tables(v) or any(not section(kk, vv) for kk, vv in item.items()):
+                    lines += ["", f"[[{name}]]" if is_tables(v) else f"[{name}]"]
+                # a table of tables only ([mounts.axes]) needs no header of its own
+                _toml_table(item, name, lines)
+
+
+def toml_text(data, header=None):
+    """TOML text of a dict of plain data (tables, arrays of tables, numbers, text, arrays).
+
+    Floats are written with the shortest text that reads back as the same
+    number, so ``tomllib.loads(toml_text(d)) == d`` for such data.
+
+    Parameters
+    ----------
+    data : dict
+    header : str or list of str, optional
+        Comment lines at the top.
+    """
+    lines = []
+    if header:
+        for h in [header] if isinstance(header, str) else header:
+            lines += [f"# {ln}".rstrip() for ln in str(h).splitlines()]
+        lines.append("")
+    _toml_table(data, "", lines)
+    return "\n".join(lines).strip("\n") + "\n"
+
+
+def write_system(system, path, *, header=None, requirements=None, static=None, description=None):
+    """Write a complete system file that :func:`load_system` reads back into the same system.
+
+    The file is written to a temporary file beside ``path`` and renamed into
+    place, so a reader never sees half a file.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    path : str or Path
+    header : str or list of str, optional
+        Comment lines at the top of the file (e.g. where the system came from).
+    requirements, static, description
+        See :func:`system_to_dict`.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ParameterError
+        For a system that system files cannot describe, or when the file
+        cannot be written (the message names the path and the reason).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, activemount
+    >>> from activemount.io import shipped_file
+    >>> s = activemount.load_system(shipped_file("systems", "transverse_4mount.toml"))
+    >>> p = write_system(s, pathlib.Path(tempfile.mkdtemp()) / "copy.toml")
+    >>> bool(abs(activemount.load_system(p).modes().natural_frequency_hz - s.modes().natural_frequency_hz).max() == 0)
+    True
+    """
+    path = Path(path)
+    text = toml_text(system_to_dict(system, requirements=requirements, static=static, description=description),
+                     header=header)
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except OSError as exc:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
+        raise ParameterError(f"{path}: cannot write the system file ({exc.strerror or exc})") from None
+    return path

@@ -28,33 +28,90 @@ def plot_pareto(front, ax=None):
     return fig
 
 
+def _requirement_row(ax, q, lo, hi, a, b, sense=None):
+    """One quantity in its own unit: the allowed range shaded, the initial and the optimum value."""
+    finite = [v for v in (a, b, lo, hi) if v is not None and np.isfinite(v)]
+    span = max(max(finite) - min(finite), 1e-9 * max(map(abs, finite), default=1.0), 1e-300) if finite else 1.0
+    left, right = min(finite, default=0.0) - 0.25 * span, max(finite, default=1.0) + 0.25 * span
+    if q.physical_range[0] >= 0 and min(finite, default=0.0) >= 0:
+        left = max(left, 0.0)  # a frequency, a percentage, a deflection: nothing below zero to show
+    if lo is not None or hi is not None:
+        # A one-sided requirement is allowed up to the edge of the axis, never beyond what it says.
+        l_, h_ = (lo if lo is not None else left), (hi if hi is not None else right)
+        ax.axvspan(l_, h_, color="C2", alpha=0.2, lw=0, label="allowed")
+        for bound in (lo, hi):
+            if bound is not None:
+                ax.axvline(bound, color="C2", lw=1.5)
+    if np.isfinite(a) and np.isfinite(b) and a != b:
+        ax.annotate("", (b, 0.0), (a, 0.0), arrowprops=dict(arrowstyle="->", color="0.5", lw=1.0))
+    ax.plot([a], [0.0], "o", color="0.5", ms=7, label="initial")
+    ax.plot([b], [0.0], "D", color="C0", ms=7, label="optimum")
+    unit = f" {q.unit}" if q.unit else ""
+    ax.annotate(f"{b:.4g}{unit}", (b, 0.0), textcoords="offset points", xytext=(0, 7), ha="center", fontsize=8)
+    ax.set_xlim(left, right)
+    ax.set_ylim(-1.0, 1.0)
+    ax.set_yticks([])
+    ax.tick_params(axis="x", labelsize=7)
+    ax.grid(True, axis="x", alpha=0.3)
+    what = f"objective ({sense}): " if sense else ""
+    ax.set_title(f"{what}{q.label}{f' ({q.unit})' if q.unit else ''}", fontsize=8, loc="left")
+
+
 def plot_layout_result(result, ax=None):
-    """The Pareto front when there is one; else each constrained quantity, initial and optimum, with its band."""
+    """The Pareto front when there is one; else each quantity against its requirement, and the variables.
+
+    Left: one row per objective and constraint in the quantity's own unit,
+    the allowed range shaded (a one-sided requirement up to the axis edge),
+    the initial and the optimum value.  Right: each variable's initial and
+    optimum value within its bounds.  ``ax`` (one Axes) is used for the
+    quantities only.
+    """
     if result.pareto is not None:
         return plot_pareto(result.pareto, ax=ax)
-    items = [(o.quantity, None, None) for o in result.objectives] + \
-        [(c.quantity, c.lower, c.upper) for c in result.constraints]
-    fig, ax = figure_axes(ax, figsize=(7.0, 0.6 + 0.55 * len(items)))
-    for i, (q, lo, hi) in enumerate(items):
-        a = result.initial_values.get(q.key, np.nan)
-        b = result.objective_values.get(q.key, result.constraint_values.get(q.key, np.nan))
-        scale = max(abs(a), abs(b), abs(lo or 0), abs(hi or 0), 1e-300)
-        if lo is not None or hi is not None:
-            l = (lo if lo is not None else min(a, b, hi) - 0.1 * scale) / scale
-            h = (hi if hi is not None else max(a, b, lo) + 0.1 * scale) / scale
-            ax.barh(i, h - l, left=l, height=0.5, color="C2", alpha=0.25, label="requirement" if i == len(
-                result.objectives) else None)
-        ax.plot([a / scale], [i], "o", color="0.5", label="initial" if i == 0 else None)
-        ax.plot([b / scale], [i], "D", color="C0", label="optimum" if i == 0 else None)
-        ax.annotate(f"{b:.4g} {q.unit}", (b / scale, i), textcoords="offset points", xytext=(6, 4), fontsize=8)
-    ax.set_yticks(range(len(items)), [("objective: " if i < len(result.objectives) else "") + q.label
-                                      for i, (q, _, _) in enumerate(items)], fontsize=8)
-    ax.set_xlim(right=max(ax.get_xlim()[1], 1.2))
-    ax.set_xlabel("value / largest magnitude shown")
-    ax.set_title(result.message if result.feasible else "infeasible: " + "; ".join(result.violations)[:90],
+    items = [(o.quantity, None, None, o.sense) for o in result.objectives] + \
+        [(c.quantity, c.lower, c.upper, None) for c in result.constraints]
+    values = {**result.objective_values, **result.constraint_values}
+    n = len(items)
+    variables = list(getattr(result, "variables", []) or [])
+    if ax is not None:
+        fig, axes, vax = ax.figure, [ax] * n, None
+    else:
+        import matplotlib.gridspec
+
+        fig = new_figure(figsize=(10.0, 0.9 + 0.95 * max(n, 0.55 * len(variables))))[0]
+        fig.clear()
+        gs = matplotlib.gridspec.GridSpec(n, 2, figure=fig, width_ratios=(1.3, 1.0))
+        axes = [fig.add_subplot(gs[i, 0]) for i in range(n)]
+        vax = fig.add_subplot(gs[:, 1]) if variables else None
+    if ax is None and not variables:
+        fig.set_size_inches(6.0, fig.get_size_inches()[1])
+    for axi, (q, lo, hi, sense) in zip(axes, items):
+        _requirement_row(axi, q, lo, hi, result.initial_values.get(q.key, np.nan), values.get(q.key, np.nan), sense)
+    handles, labels = axes[-1].get_legend_handles_labels()
+    for axi in axes:
+        for h, lab in zip(*axi.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    if vax is None and ax is not None:
+        ax.legend(handles, labels, fontsize="x-small", loc="lower right", ncol=3)
+    else:
+        fig.legend(handles, labels, fontsize="x-small", loc="outside lower left", ncol=3)
+    if vax is not None:
+        for i, (v, x0, x1) in enumerate(zip(variables, result.x_initial, result.x)):
+            width = v.upper - v.lower
+            vax.barh(i, 1.0, left=0.0, height=0.5, color="0.9", edgecolor="0.6")
+            vax.plot([(x0 - v.lower) / width], [i], "o", color="0.5", ms=6)
+            vax.plot([(x1 - v.lower) / width], [i], "D", color="C0", ms=6)
+            vax.annotate(f"{x0:.4g} -> {x1:.4g} {v.unit}", (1.02, i), fontsize=7, va="center",
+                         annotation_clip=False)
+        vax.set_yticks(range(len(variables)), [v.name for v in variables], fontsize=7)
+        vax.set_xlim(-0.04, 1.04)
+        vax.set_xticks([0.0, 0.5, 1.0], ["lower bound", "", "upper bound"], fontsize=7)
+        vax.invert_yaxis()
+        vax.set_title("variables: initial (o) and optimum (D) within their bounds", fontsize=8, loc="left")
+    fig.suptitle(result.message if result.feasible else "infeasible: " + "; ".join(result.violations)[:110],
                  fontsize=9)
-    ax.grid(True, axis="x", alpha=0.3)
-    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 

@@ -400,6 +400,10 @@ class LayoutResult(Result):
     n_designs : int
         Designs evaluated by the batched engine.
     elapsed_s : float
+    initial_values : dict
+        Objective and constrained quantities of the initial layout, by quantity key.
+    variables : list of Variable
+        The variables (names, bounds, units), in the order of ``x``.
     """
 
     variable_names: list
@@ -417,6 +421,7 @@ class LayoutResult(Result):
     n_designs: int = 0
     elapsed_s: float = 0.0
     initial_values: dict = field(default_factory=dict)
+    variables: list = field(default_factory=list)
 
     @property
     def message(self):
@@ -608,4 +613,4 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
         constraint_values={c.quantity.key: float(q[no + j]) for j, c in enumerate(constraints)},
         feasible=not violations, violations=violations, system=model.system_at(x), runs=runs, pareto=front,
         n_designs=prob.n_designs, elapsed_s=time.perf_counter() - t0,
-        initial_values={k.key: float(v) for k, v in zip(prob.quantities, q_init)})
+        initial_values={k.key: float(v) for k, v in zip(prob.quantities, q_init)}, variables=list(model.variables))
