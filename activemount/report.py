@@ -1,7 +1,9 @@
 """Study reports: Markdown and a self-contained HTML page from a study's results.
 
 Both are built from one list of sections (headings, paragraphs, tables,
-figures); the HTML embeds its figures as base64 PNG so it travels as one file.
+figures) made from the study's ``results.json`` data alone, so the report
+shows what the file holds; the HTML embeds its figures as base64 PNG so it
+travels as one file.
 """
 
 from __future__ import annotations
@@ -17,41 +19,127 @@ def _f(x, fmt=".3g"):
     return "-" if x is None else format(x, fmt)
 
 
-def _mode_table(result, d):
-    head = ["mode", "f (Hz)", "zeta", "dominant DOF", "decoupling (%)", "KE about TRA (%)"] + list(result.dof_names)
+def _mark(ok):
+    return "-" if ok is None else ("pass" if ok else "FAIL")
+
+
+def _mode_table(d):
+    names = d["dof_names"]
+    head = ["mode", "f (Hz)", "zeta", "dominant DOF", "decoupling (%)", "KE about TRA (%)"] + list(names)
     rows = []
     for i, m in enumerate(d["modes"]):
         rows.append([str(i + 1), f"{m['natural_frequency_hz']:.3f}", f"{m['damping_ratio']:.4f}", m["dominant_dof"],
-                     f"{m['decoupling_index_percent']:.1f}", f"{m['tra_kinetic_energy_percent']:.1f}"]
-                    + [f"{m['kinetic_energy_percent'][n]:.1f}" for n in result.dof_names])
+                     f"{m['decoupling_percent']:.1f}", f"{m['tra_kinetic_energy_percent']:.1f}"]
+                    + [f"{m['kinetic_energy_percent'][n]:.1f}" for n in names])
     return head, rows
 
 
-def build_sections(res, real, cplx, files):
-    """The report's content as ``(kind, payload)`` items."""
-    S = []
-    sysd = res["system"]
-    st = res["settings"]
-    S.append(("h1", f"Mounting-system study: {sysd['name']}"))
-    S.append(("p", f"System file `{sysd['file']}`; {sysd['n_mounts']} mounts ({', '.join(sysd['mounts'])}); "
-                   f"powertrain {sysd['mass_kg']:g} kg; active inputs: {', '.join(sysd['active_inputs']) or 'none'}; "
-                   f"plant states: {sysd['plant_states'] if sysd['plant_states'] is not None else 'not realizable'}. "
-                   f"Torque amplitude {st['torque_nm']:g} N m; active-control band {st['band_hz'][0]:g}-"
-                   f"{st['band_hz'][1]:g} Hz. activemount {res['activemount_version']}."))
+def _vec(v, fmt=".3g"):
+    return "[" + ", ".join(format(x, fmt) for x in v) + "]"
 
+
+def _mounts(S, res):
+    t = res["mounts"]
+    f1, f2 = t["f_hz"][0], t["f_hz"][-1]
+    head = ["mount", "position (m)", "orientation (deg)", "axis", "model", "k static (kN/m)", "c static (N s/m)",
+            f"|K| at {f1:g} Hz (kN/m)", f"|K| at {f2:g} Hz (kN/m)", f"loss angle at {f2:g} Hz (deg)"]
+    rows, tracks = [], []
+    for r in t["rows"]:
+        first = r["axis"] == "p"
+        model = r["model"] + (f" ({r['preset']})" if r["preset"] else "") + (", active" if r["active"] else "")
+        rows.append([r["mount"] if first else "", _vec(r["position_m"]) if first else "",
+                     _vec(r["orientation_deg"], ".4g") if first else "", r["axis"], model,
+                     f"{r['k_static_n_per_m'] / 1e3:.4g}", f"{r['c_static_n_s_per_m']:.4g}",
+                     f"{r['dynamic'][0]['stiffness_n_per_m'] / 1e3:.4g}",
+                     f"{r['dynamic'][-1]['stiffness_n_per_m'] / 1e3:.4g}", f"{r['dynamic'][-1]['loss_angle_deg']:.1f}"])
+        if r.get("track_resonance_hz") is not None:
+            tracks.append(f"{r['mount']}_{r['axis']} {r['track_resonance_hz']:.1f} Hz")
+    S.append(("h2", "Mounts"))
+    S.append(("p", "Elastic centres in the reference frame (origin at the CG, x along the crankshaft, z up), local "
+                   "axes p, q, r from the Euler \"xyz\" angles; static rates k(0) and dIm K/d omega at 0 Hz, dynamic "
+                   f"stiffness |K| and loss angle at the band edges. Active inputs: "
+                   f"{', '.join(res['system']['active_inputs']) or 'none'}."
+              + (f" Inertia-track resonance: {'; '.join(tracks)}." if tracks else "")))
+    S.append(("table", (head, rows)))
+
+
+def _static(S, res):
+    st = res["static_deflection"]
+    w, plus, minus = st["cases"]
+    g = sum(v * v for v in st["gravity"]) ** 0.5
+    S.append(("h2", "Static deflection"))
+    S.append(("p", f"Static element rates; the powertrain's weight ({res['system']['mass_kg'] * g:.0f} N, gravity "
+                   f"{_vec(st['gravity'], '.4g')} m/s^2) alone and with a static reaction torque of "
+                   f"{st['torque_nm']:g} N m about the crank axis of either sign (drive and coast: "
+                   "--static-torque-nm or [static] in the requirements)."))
+    S.append(("p", "Deflection: the motion of the powertrain-side end along each local axis (the weight moves it "
+                   "down, so an upward r axis shows a negative deflection). Load: static rate times deflection, same "
+                   "sign (negative along an upward r axis: carried in compression). The loads add up to "
+                   f"{_vec([round(v, 1) + 0.0 for v in w['mount_forces_sum_n']], '.1f')} N in the reference "
+                   "frame, balancing the weight. Largest "
+                   f"deflection under weight + torque: {st['largest_deflection_mm']:.3g} mm."))
+    head = ["mount", "weight: deflection p, q, r (mm)", "|d| (mm)", "weight: load p, q, r (N)",
+            f"weight + {st['torque_nm']:g} N m: |d| (mm)", f"weight - {st['torque_nm']:g} N m: |d| (mm)"]
+    rows = []
+    for a, b, c in zip(w["per_mount"], plus["per_mount"], minus["per_mount"]):
+        rows.append([a["mount"], _vec([1e3 * v for v in a["deflection_m"]], ".3f"),
+                     f"{1e3 * a['deflection_norm_m']:.3f}", _vec(a["force_n"], ".4g"),
+                     f"{1e3 * b['deflection_norm_m']:.3f}", f"{1e3 * c['deflection_norm_m']:.3f}"])
+    S.append(("table", (head, rows)))
+    cg = w["cg_displacement"]
+    S.append(("p", f"CG under weight: {1e3 * cg['x']:.3f}, {1e3 * cg['y']:.3f}, {1e3 * cg['z']:.3f} mm; rotation "
+                   f"{_rad_deg(cg['rx'])}, {_rad_deg(cg['ry'])}, {_rad_deg(cg['rz'])} deg."))
+
+
+def _rad_deg(x):
+    return f"{x * 180 / 3.141592653589793:.3f}"
+
+
+def _requirements(S, res):
+    S.append(("h2", "Requirements"))
+    req = res.get("requirements")
+    if req is None:
+        S.append(("p", "No requirements were given: add [[requirements]] to the system file or give "
+                       "--requirements FILE (frequency bands per named mode, decoupling, TRA alignment, static "
+                       "deflection; format in activemount.io.requirements)."))
+        return
+    n = len(req["checks"])
+    ok = sum(1 for c in req["checks"] if c["pass_static"] is not False and c["pass_complex"] is not False)
+    S.append(("p", f"From `{req['source']}`: {ok} of {n} requirements hold for both the real modes with static rates "
+                   "and the complex modes (frequency-dependent elements, damping). Named modes: x..rz is the mode "
+                   "with the largest kinetic energy in that DOF, roll the one with the largest share about the TRA; "
+                   f"static deflection under weight + {req['static_torque_nm']:g} N m."))
+    head = ["requirement", "static rates", "", "complex modes", ""]
+    rows = [[c["requirement"], _f(c["value_static"], ".4g"), _mark(c["pass_static"]), _f(c["value_complex"], ".4g"),
+             _mark(c["pass_complex"])] for c in req["checks"]]
+    S.append(("table", (head, rows)))
+
+
+def _notes(S, res, topic):
+    for n in res["notes"]:
+        if n["topic"] == topic:
+            S.append(("p", "Note: " + n["text"]))
+
+
+def _modes(S, res, files):
     S.append(("h2", "Eigensolutions"))
     S.append(("p", "Complex modes: eigenvalues of the interconnected plant's first-order form (non-proportional "
                    "damping and the mounts' internal states included); kinetic-energy distribution (KED) as the "
                    "time-averaged kinetic energy of each mode, percent per DOF."))
-    S.append(("table", _mode_table(cplx, res["modes"]["complex"])))
-    if res["modes"]["internal_modes_hz"]:
-        S.append(("p", "Mount internal (fluid/actuator) modes: "
-                       + ", ".join(f"{v:.2f} Hz" for v in res["modes"]["internal_modes_hz"]) + "."))
+    cx = res["modes"]["complex"]
+    S.append(("table", _mode_table(cx)))
+    if cx["internal_modes"]:
+        S.append(("p", "Mount internal (fluid/actuator) modes: " + ", ".join(
+            f"{m['natural_frequency_hz']:.2f} Hz (zeta {m['damping_ratio']:.3f})" for m in cx["internal_modes"]) + "."))
     S.append(("p", "Real (undamped) modes with static element rates:"))
-    S.append(("table", _mode_table(real, res["modes"]["real"])))
+    S.append(("table", _mode_table(res["modes"]["real"])))
+    _notes(S, res, "frequency shift")
+    _notes(S, res, "negative kinetic energy")
     if "ked.png" in files:
         S.append(("img", ("ked.png", "Kinetic-energy distribution of the complex modes")))
 
+
+def _decoupling(S, res, files):
     dec = res["decoupling"]
     S.append(("h2", "Torque roll axis and decoupling"))
     a = dec["tra_direction"]
@@ -64,7 +152,9 @@ def build_sections(res, real, cplx, files):
     if "decoupling.png" in files:
         S.append(("img", ("decoupling.png", "Share of the torque response's kinetic energy about the TRA")))
 
-    frf = res["frf"]
+
+def _passive(S, res, files):
+    frf, st = res["frf"], res["settings"]
     S.append(("h2", "Transmitted forces (passive)"))
     agree = frf["max_rel_difference_statespace_vs_direct"]
     S.append(("p", "FRFs by direct inversion (element rates at every frequency) and by the state space of the "
@@ -75,36 +165,75 @@ def build_sections(res, real, cplx, files):
     if "forces_passive.png" in files:
         S.append(("img", ("forces_passive.png", "Transmitted force per mount, passive (dB re 1 N)")))
 
+
+def _active(S, res, files):
     S.append(("h2", "Active control"))
     sin = res.get("sinusoidal_optimum")
     if sin is None:
         S.append(("p", "The system has no active mount."))
-    else:
-        S.append(("p", f"Sinusoidal optimum (constant X_A, phi_A at each frequency, complex least squares on the "
-                       f"sum of squared transmitted-force amplitudes): {sin['reduction_db_band']:.1f} dB less force "
-                       f"energy over the band, largest stroke {sin['max_stroke_mm']:.3g} mm."))
-        if res["controllers"]:
-            head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable",
-                    "margin", "reduction, study band (dB)", "reduction, design band (dB)", "peak stroke (mm)",
-                    "solve (s)"]
-            rows = []
-            for c in res["controllers"]:
-                m = c["margins"]
-                margin = next((f"{k} {v:.3g}" for k, v in m.items() if isinstance(v, (int, float))), "-")
-                rows.append([c["name"], c["objective"], c["method"], _f(c["achieved_norm"], ".5g"),
-                             _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
-                             "yes" if c["stable"] else "NO", margin, f"{c['reduction_db_band']:.2f}",
-                             f"{c['reduction_db_design_band']:.2f} ({c['design_band_hz'][0]:g}-"
-                             f"{c['design_band_hz'][1]:g} Hz)",
-                             f"{c['actuator_peak_m'] * 1e3:.3g}", f"{c['solve_time_s']:.2f}"])
-            S.append(("p", "Controllers: the achieved norm is computed from the closed loop formed again from the "
-                           "plant and the controller; the solver's own claim is shown for comparison only. "
-                           "Reductions: passive over closed-loop energy of all transmitted forces in the band."))
-            S.append(("table", (head, rows)))
-        if "forces_active.png" in files:
-            S.append(("img", ("forces_active.png", "Transmitted force: passive vs active (dB re 1 N^2)")))
-        if "stroke.png" in files:
-            S.append(("img", ("stroke.png", "Actuator stroke")))
+        return
+    S.append(("p", f"Sinusoidal optimum (constant X_A, phi_A at each frequency, complex least squares on the "
+                   f"sum of squared transmitted-force amplitudes): {sin['reduction_db_band']:.1f} dB less force "
+                   f"energy over the band, largest stroke {sin['max_stroke_mm']:.3g} mm."))
+    des = res["designs"]
+    how = {"files": "the design files given", "shipped": "the default rule", "generic": "the default rule",
+           "none": "none"}[des["source"]]
+    S.append(("p", f"Controllers ({how}). Default rule: {des['rule']}"))
+    for note in des["notes"]:
+        S.append(("p", f"- {note}."))
+    ctrl = res["controllers"]
+    for c in ctrl:
+        if c["same_as"]:
+            S.append(("p", f"{', '.join(c['same_as'])} {'is' if len(c['same_as']) == 1 else 'are'} the same "
+                           f"controller as {c['name']} (their frequency responses agree to "
+                           f"{c['same_max_rel_difference']:.1e} relative over 0.5-500 Hz): one line and one row "
+                           "for them."))
+    if ctrl:
+        head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable",
+                "margin", "reduction, study band (dB)", "reduction, design band (dB)", "peak stroke (mm)",
+                "solve (s)"]
+        rows = []
+        for c in ctrl:
+            m = c["margins"]
+            margin = next((f"{k} {v:.3g}" for k, v in m.items() if isinstance(v, (int, float))), "-")
+            name = c["name"] + "".join(f" = {n}" for n in c["same_as"])
+            rows.append([name, c["objective"], c["method"], _f(c["achieved_norm"], ".5g"),
+                         _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
+                         "yes" if c["stable"] else "NO", margin, f"{c['reduction_db_band']:.2f}",
+                         f"{c['reduction_db_design_band']:.2f} ({c['design_band_hz'][0]:g}-"
+                         f"{c['design_band_hz'][1]:g} Hz)",
+                         f"{c['actuator_peak_m'] * 1e3:.3g}", f"{c['solve_time_s']:.2f}"])
+        S.append(("p", "The achieved norm is computed from the closed loop formed again from the plant and the "
+                       "controller; the solver's own claim is shown for comparison only. Reductions: passive over "
+                       "closed-loop energy of all transmitted forces in the band."))
+        S.append(("table", (head, rows)))
+    if "forces_active.png" in files:
+        S.append(("img", ("forces_active.png", "Transmitted force: passive vs active (dB re 1 N^2)")))
+    if "stroke.png" in files:
+        S.append(("img", ("stroke.png", "Actuator stroke")))
+
+
+def build_sections(res, files):
+    """The report's content as ``(kind, payload)`` items, from the ``results.json`` data ``res``."""
+    S = []
+    sysd = res["system"]
+    st = res["settings"]
+    S.append(("h1", f"Mounting-system study: {sysd['name']}"))
+    if sysd["description"]:
+        S.append(("p", sysd["description"] + "."))
+    shipped = " (shipped with activemount)" if sysd["shipped"] else ""
+    S.append(("p", f"System file `{sysd['file']}`{shipped}; {sysd['n_mounts']} mounts ({', '.join(sysd['mounts'])}); "
+                   f"powertrain {sysd['mass_kg']:g} kg; active inputs: {', '.join(sysd['active_inputs']) or 'none'}; "
+                   f"plant states: {sysd['plant_states'] if sysd['plant_states'] is not None else 'not realizable'}. "
+                   f"Torque amplitude {st['torque_nm']:g} N m; active-control band {st['band_hz'][0]:g}-"
+                   f"{st['band_hz'][1]:g} Hz. activemount {res['activemount_version']}, run {res['run_id']}."))
+    _mounts(S, res)
+    _static(S, res)
+    _requirements(S, res)
+    _modes(S, res, files)
+    _decoupling(S, res, files)
+    _passive(S, res, files)
+    _active(S, res, files)
     return S
 
 
@@ -134,7 +263,15 @@ padding:0 1em;color:#222;line-height:1.45}h1{border-bottom:2px solid #345}h2{mar
 table{border-collapse:collapse;font-size:0.85em;margin:0.6em 0;display:block;overflow-x:auto}
 th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#e8eef4}
 td:first-child,th:first-child{text-align:left}figure{margin:1em 0}img{max-width:100%}
-figcaption{font-size:0.85em;color:#555}code{background:#f3f3f3;padding:0 3px}"""
+figcaption{font-size:0.85em;color:#555}code{background:#f3f3f3;padding:0 3px}
+td.pass{background:#e3f4e3}td.fail{background:#f9dede;font-weight:bold}td.text{text-align:left}"""
+
+
+def _cell(c):
+    cls = {"pass": "pass", "FAIL": "fail"}.get(c)
+    if cls is None and c and not (c[0].isdigit() or c[0] in "-+[."):
+        cls = "text"  # words left-aligned, numbers right-aligned
+    return f"<td{f' class={chr(34)}{cls}{chr(34)}' if cls else ''}>{html.escape(c)}</td>"
 
 
 def _html(sections, folder):
@@ -153,7 +290,7 @@ def _html(sections, folder):
             head, rows = p
             cells = "".join(f"<th>{html.escape(h)}</th>" for h in head)
             out.append(f"<table><thead><tr>{cells}</tr></thead><tbody>")
-            out += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in rows]
+            out += ["<tr>" + "".join(_cell(c) for c in r) + "</tr>" for r in rows]
             out.append("</tbody></table>")
         elif kind == "img":
             name, alt = p
@@ -164,8 +301,8 @@ def _html(sections, folder):
     return "\n".join(out)
 
 
-def write_reports(res, real, cplx, folder, files):
-    """Write ``report.md`` and the self-contained ``report.html`` into ``folder``."""
-    sections = build_sections(res, real, cplx, files)
+def write_reports(res, folder):
+    """Write ``report.md`` and the self-contained ``report.html`` into ``folder`` (which holds the plots)."""
+    sections = build_sections(res, res["files"])
     Path(folder, "report.md").write_text(_md(sections))
     Path(folder, "report.html").write_text(_html(sections, folder))

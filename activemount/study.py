@@ -1,34 +1,74 @@
 """The main job: a complete study of a mounting system, written as a report.
 
-:func:`run_study` runs, on one system file, the eigensolutions (real and
-complex), the decoupling metrics, the transmitted-force FRFs by both methods,
-the sinusoidal active-input optimum and the controller designs, and writes to
-a folder ``report.md``, a self-contained ``report.html``, the plots (PNG) and
-``results.json`` (schema: ``activemount/data/study_results.schema.json``).
+:func:`run_study` runs, on one system file, the mounts table and their static
+deflection, the eigensolutions (real and complex) with notes on what they
+show, the requirement checks, the decoupling metrics, the transmitted-force
+FRFs by both methods, the sinusoidal active-input optimum and the controller
+designs, and writes to a folder ``report.md``, a self-contained
+``report.html``, the plots (PNG) and ``results.json`` (schema:
+``activemount/data/study_results.schema.json``), which keeps the spectra the
+plots show.
+
+The folder is written atomically: into a temporary folder beside it, renamed
+into place when complete, under a lock that a second study of the same folder
+meets with a clear error.  An interrupted study leaves the previous result
+intact (or nothing); ``results.json``, written last, lists every file with its
+SHA-256 and the run's id.
+
+Controllers: :data:`DEFAULT_DESIGNS_RULE` (shipped designs that fit the
+system's signals, synthesised again on its plant); design files given with
+``designs=`` are applied to the system studied in the same way, or refused
+with an error naming the missing signal.
 """
 
 from __future__ import annotations
 
+import errno
+import hashlib
 import json
 import os
+import shutil
+import signal
 import sys
+import threading
 import time
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__
-from .active_input import force_outputs, optimal_sinusoidal_input
 from .errors import ActiveMountError, ParameterError
 from .io.shipped import resolve_system, shipped_dir
 from .io.system import load_system
+from .results import dumps, json_safe
+from .system.assembly import STANDARD_GRAVITY
 from .validation import check
 
-__all__ = ["run_study", "StudyResult", "Progress", "designs_for", "default_design_specs", "SCHEMA_PATH"]
+__all__ = ["run_study", "StudyResult", "StudySettings", "Progress", "StudyOutputError", "designs_for",
+           "design_problems", "default_design_specs", "DEFAULT_DESIGNS_RULE", "DEFAULT_STATIC_TORQUE_NM",
+           "SCHEMA_PATH", "SCHEMA_VERSION"]
 
 #: JSON schema of ``results.json``.
 SCHEMA_PATH = Path(__file__).resolve().parent / "data" / "study_results.schema.json"
+#: Version of the ``results.json`` layout (the schema's ``schema_version``).
+SCHEMA_VERSION = 2
+#: Static reaction torque (N m) of the static-deflection load cases when neither the study nor the
+#: requirements give one: the load case of the shipped layout-optimisation files.
+DEFAULT_STATIC_TORQUE_NM = 150.0
+#: Which controllers a study designs when no design files are given (stated in every report).
+DEFAULT_DESIGNS_RULE = (
+    "Every shipped design file whose plant is a mounting system and whose signals (disturbance w, actuator "
+    "commands u, performance outputs z, measurements y) are all signals of this system's plant is applied to this "
+    "system: its weights and signals unchanged, the controller synthesised again on this system's plant.  When no "
+    "shipped design fits, H-infinity, H2 and LQG designs are built from this system's active inputs "
+    "(activemount.study.default_design_specs).  The rule looks at signal names only, never at the system file's "
+    "name or folder.")
+
+
+class StudyOutputError(ActiveMountError, OSError):
+    """The study's output folder cannot be written (the message names the path and the reason)."""
 
 
 class Progress:
@@ -57,6 +97,40 @@ class Progress:
             self.stream.flush()
 
 
+@dataclass(frozen=True)
+class StudySettings:
+    """The settings of a study (validated)."""
+
+    torque_nm: float = 100.0
+    """Engine torque amplitude of the force spectra, N m."""
+    band_hz: tuple = (5.0, 50.0)
+    """Band of the active-control figures, Hz."""
+    f_max_hz: float = 200.0
+    """Top of the passive FRF and decoupling grid, Hz."""
+    static_torque_nm: float = DEFAULT_STATIC_TORQUE_NM
+    """Static reaction torque of the static-deflection load cases, N m."""
+    gravity: tuple = STANDARD_GRAVITY
+    """Gravitational acceleration, m/s^2, reference frame."""
+
+    def __post_init__(self):
+        where = "run_study"
+        object.__setattr__(self, "torque_nm", float(check("torque_nm", self.torque_nm, shape=(), positive=True,
+                                                          where=where)))
+        band = check("band_hz", self.band_hz, shape=(2,), positive=True, increasing=True, where=where)
+        object.__setattr__(self, "band_hz", (float(band[0]), float(band[1])))
+        # the FRF grid must cover the band, or the in-band decoupling figure is taken over part of it
+        object.__setattr__(self, "f_max_hz", float(check("f_max_hz", self.f_max_hz, shape=(), lower=band[1],
+                                                         where=where)))
+        object.__setattr__(self, "static_torque_nm", float(check("static_torque_nm", self.static_torque_nm,
+                                                                 shape=(), where=where)))
+        object.__setattr__(self, "gravity", tuple(float(v) for v in check("gravity", self.gravity, shape=(3,),
+                                                                          where=where)))
+
+    def to_dict(self):
+        return json_safe(dict(torque_nm=self.torque_nm, band_hz=list(self.band_hz), f_max_hz=self.f_max_hz,
+                              static_torque_nm=self.static_torque_nm, gravity=list(self.gravity)))
+
+
 @dataclass
 class StudyResult:
     """What a study wrote and computed.
@@ -68,6 +142,8 @@ class StudyResult:
         Name -> path of every file written.
     results : dict
         The content of ``results.json``.
+    design_results : list of DesignResult
+        Every controller designed (identical ones included).
     """
 
     out_dir: Path
@@ -77,24 +153,69 @@ class StudyResult:
 
 
 # ------------------------------------------------------------------ designs
-def designs_for(system_path):
-    """Shipped design files whose ``system`` is this system file."""
+def design_problems(design, system):
+    """Why a design cannot be applied to ``system`` (empty when it can).
+
+    A design applies when its plant is a mounting system (``plant =
+    "system"``) and every signal it names is a signal of ``system``'s plant:
+    ``w`` and ``u`` inputs, ``y`` outputs, ``z`` outputs or ``u:<input>``.
+
+    Returns
+    -------
+    list of str
+    """
+    if design.plant_source != "system":
+        return [f"its plant is plant = {design.plant_source!r}, not a mounting system"]
+    inputs = list(system.input_names)
+    if design.plant_options.get("wrench_inputs"):
+        from .system.model import WRENCH_INPUTS
+
+        inputs += list(WRENCH_INPUTS)
+    outputs = set(system.output_names())
+    problems = []
+    for key, names, have, what in (("w", design.signals["w"], set(inputs), "input"),
+                                   ("u", design.signals["u"], set(inputs), "input"),
+                                   ("y", design.signals["y"], outputs, "output")):
+        problems += [f"signal {n!r} ({key}) is not an {what} of the plant" for n in names if n not in have]
+    for n in design.signals["z"]:
+        ok = n[2:] in inputs if n.startswith("u:") else n in outputs
+        if not ok:
+            problems.append(f"signal {n!r} (z) is not {'an input' if n.startswith('u:') else 'an output'} of the "
+                            "plant")
+    return problems
+
+
+def designs_for(system):
+    """The shipped design files that apply to a system (:data:`DEFAULT_DESIGNS_RULE`).
+
+    Parameters
+    ----------
+    system : MountingSystem, str or Path
+        The system, or its file.
+
+    Returns
+    -------
+    list of Path
+    """
     from .io.design import load_design
 
+    if not hasattr(system, "mounts"):
+        system = load_system(resolve_system(system))
+    if not system.active_inputs:
+        return []
     out = []
-    folder = shipped_dir("designs")
-    for p in sorted(folder.glob("*.toml")):
+    for p in sorted(shipped_dir("designs").glob("*.toml")):
         try:
             d = load_design(p)
-        except ActiveMountError:
+        except ActiveMountError:  # a sweep or optimisation file, not a design
             continue
-        if d.system_path is not None and Path(system_path).resolve() == d.system_path.resolve():
+        if not design_problems(d, system):
             out.append(p)
     return out
 
 
 def default_design_specs(system, band_hz):
-    """H-infinity, H2 and LQG designs for a user's system with active mounts.
+    """H-infinity, H2 and LQG designs for a system with active mounts that no shipped design fits.
 
     Performance: every transmitted force weighted by a shelf of static gain
     ``1e-3 N^-1`` rising 40 dB (two zeros at 8 Hz, two poles at 80 Hz) to
@@ -104,6 +225,7 @@ def default_design_specs(system, band_hz):
     sensor noise.  ``band_hz`` does not enter the weights (the designs are
     evaluated over it by :func:`run_study`).
     """
+    from .active_input import force_outputs
     from .io.design import weight_from_spec
 
     active = system.active_inputs
@@ -117,33 +239,503 @@ def default_design_specs(system, band_hz):
     return [("default H-infinity", "hinf", common), ("default H2", "h2", common), ("default LQG", "lqg", common)]
 
 
-def _run_default_designs(system, band_hz):
+@dataclass
+class _DesignPlan:
+    """The controllers a study designs and how it chose them."""
+
+    source: str
+    """``"files"`` (given), ``"shipped"`` (the default rule), ``"generic"`` or ``"none"``."""
+    designs: list
+    """:class:`~activemount.io.design.Design` objects (files) to synthesise on the studied system."""
+    notes: list
+    """One sentence per design: where it came from and what was done with it."""
+
+
+def _plan_designs(system, system_path, design_files):
+    """The designs to run on ``system`` (given files, or the default rule), each checked to fit it."""
+    from .io.design import load_design
+
+    if design_files is not None:
+        designs = [load_design(d) for d in design_files]
+        for d in designs:
+            problems = design_problems(d, system)
+            if problems:
+                raise ParameterError(f"{d.path}: this design cannot be applied to the system {system.name} "
+                                     f"({system_path}): {problems[0]}; plant inputs: {', '.join(system.input_names)}")
+        source = "files"
+    elif not system.active_inputs:
+        return _DesignPlan("none", [], [])
+    else:
+        designs = [load_design(p) for p in designs_for(system)]
+        source = "shipped" if designs else "generic"
+    notes = []
+    for d in designs:
+        # the same words whichever file the system came from: the design's own system file plays no part
+        names = f"system file {d.system_path.name}" if d.system_path else "no system file"
+        notes.append(f"{d.name} ({d.path.name}, written for {names}): its weights and signals applied to "
+                     f"{system.name}, the controller synthesised on {system.name}'s plant")
+    if source == "generic":
+        notes = [f"no shipped design fits the signals of {system.name}: generic H-infinity, H2 and LQG designs "
+                 "from its active inputs"]
+    return _DesignPlan(source, designs, notes)
+
+
+def _synthesise(plan, system, band):
     from . import synthesis as syn
 
     plant = system.plant()
+    if plan.source == "generic":
+        out = []
+        for name, objective, kw in default_design_specs(system, band):
+            gp = syn.generalized_plant(plant, **kw)
+            fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": syn.lqg}[objective]
+            out.append(fn(gp, name=name, band_hz=tuple(band)))
+        return out
+    return [d.run(plant=system.plant(**d.plant_options)) for d in plan.designs]
+
+
+def _identical_controllers(designs, f_hz, rtol=1e-6):
+    """Groups of designs whose controllers have the same frequency response: ``[(kept, [same, ...], diff)]``."""
+    w = 2 * np.pi * np.asarray(f_hz)
+    resp = [np.asarray(d.controller(1j * w)).reshape(d.controller.noutputs, d.controller.ninputs, -1)
+            for d in designs]
+    groups, taken = [], set()
+    for i, d in enumerate(designs):
+        if i in taken:
+            continue
+        same, diff = [], 0.0
+        for j in range(i + 1, len(designs)):
+            if j in taken or resp[j].shape != resp[i].shape or designs[j].generalized_plant.u != d.generalized_plant.u:
+                continue
+            rel = float(np.max(np.abs(resp[j] - resp[i])) / max(np.max(np.abs(resp[i])), 1e-300))
+            if rel <= rtol:
+                same.append(j)
+                diff = max(diff, rel)
+                taken.add(j)
+        groups.append((i, same, diff))
+    return groups
+
+
+# ------------------------------------------------------------------ output folder
+def _write_error(path, exc):
+    reason = exc.strerror or str(exc)
+    return StudyOutputError(f"{path}: cannot write the study ({reason})")
+
+
+class _OutputFolder:
+    """The study's folder, written atomically under a lock.
+
+    Files go into a temporary folder beside ``out`` (same file system); when
+    all are written, the temporary folder replaces ``out`` in one rename
+    (an atomic exchange where the kernel offers it).  A lock file beside
+    ``out`` (``.<name>.lock``, ``flock``) keeps a second study out; a signal
+    (SIGTERM, SIGHUP) or an error removes the temporary folder and leaves
+    ``out`` as it was.
+    """
+
+    def __init__(self, out):
+        self.out = Path(out).absolute()
+        self.parent = self.out.parent
+        self.name = self.out.name
+        self.lock_path = self.parent / f".{self.name}.lock"
+        self.tmp = None
+        self._fd = None
+        self._handlers = {}
+
+    # -- before any work
+    def check(self):
+        """Refuse an ``out`` that is not a folder, or a folder that holds anything but a previous study."""
+        out = self.out
+        if not self.name or out == Path(out.anchor):
+            raise ParameterError(f"--out: '{out}' cannot be a study folder")
+        if out.exists() and not out.is_dir():
+            raise ParameterError(f"--out: '{out}' exists and is not a folder")
+        if out.is_dir():
+            extra = self._foreign_entries()
+            if extra:
+                raise ParameterError(f"--out: '{out}' holds {', '.join(sorted(extra)[:3])}, which no study wrote; "
+                                     "the study replaces the whole folder, so give a new or a study folder")
+        parent = next((p for p in [self.parent, *self.parent.parents] if p.exists()), None)
+        if parent is None or not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+            raise StudyOutputError(f"{parent}: cannot write the study (permission denied or not a folder)")
+
+    def _foreign_entries(self):
+        entries = {p.name for p in self.out.iterdir()}
+        if not entries:
+            return set()
+        try:
+            previous = json.loads((self.out / "results.json").read_text())
+            listed = set(previous.get("files", [])) if isinstance(previous, dict) and "activemount_version" in \
+                previous else None
+        except (OSError, ValueError):
+            listed = None
+        if listed is None:
+            return entries
+        return entries - listed - {"results.json"}
+
+    # -- the run
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
+                if sig is not None:
+                    self._handlers[sig] = signal.signal(sig, _raise_exit)
+        try:
+            self.parent.mkdir(parents=True, exist_ok=True)
+            self._lock()
+            self._clean_stale()
+            # os.mkdir (not mkdtemp): the folder gets the permissions any folder the user makes gets
+            self.tmp = self.parent / f".{self.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
+            os.mkdir(self.tmp)
+        except StudyOutputError:
+            self._release()
+            raise
+        except OSError as exc:
+            self._release()
+            raise _write_error(Path(exc.filename) if exc.filename else self.parent, exc) from None
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        self._release()
+        if isinstance(exc, OSError) and not isinstance(exc, ActiveMountError):
+            raise _write_error(Path(exc.filename) if exc.filename else self.out, exc) from None
+        return False
+
+    def _release(self):
+        """Remove the temporary folder (if any), unlock, restore the signal handlers."""
+        if self.tmp is not None and self.tmp.exists():
+            shutil.rmtree(self.tmp, ignore_errors=True)
+        self._unlock()
+        for sig, handler in self._handlers.items():
+            signal.signal(sig, handler)
+        self._handlers = {}
+
+    def path(self, name):
+        """Where to write file ``name`` now (inside the temporary folder)."""
+        return self.tmp / name
+
+    def write(self, name, writer):
+        """Run ``writer(path)`` for file ``name``; an ``OSError`` becomes a :class:`StudyOutputError` naming it."""
+        p = self.path(name)
+        try:
+            writer(p)
+        except OSError as exc:
+            raise _write_error(self.out / name, exc) from None
+        return self.out / name
+
+    def commit(self):
+        """Put the complete temporary folder in place of ``out``."""
+        try:
+            if not self.out.exists():
+                os.rename(self.tmp, self.out)
+            elif _exchange(self.tmp, self.out):
+                shutil.rmtree(self.tmp, ignore_errors=True)  # the previous study, now in the temporary name
+            else:
+                backup = self.parent / f".{self.name}.old-{os.getpid()}"
+                os.rename(self.out, backup)
+                os.rename(self.tmp, self.out)
+                shutil.rmtree(backup, ignore_errors=True)
+        except OSError as exc:
+            raise _write_error(self.out, exc) from None
+        self.tmp = None
+
+    # -- lock
+    def _lock(self):
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - not POSIX: an exclusive lock file
+            try:
+                self._fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o644)
+            except FileExistsError:
+                raise StudyOutputError(f"{self.out}: another study is writing this folder (lock file "
+                                       f"{self.lock_path}; remove it if no study runs)") from None
+        else:
+            while True:
+                fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+                try:
+                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except OSError as exc:
+                    if exc.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                        os.close(fd)
+                        raise
+                    holder = os.read(fd, 64).decode("ascii", "replace").strip() or "?"
+                    os.close(fd)
+                    raise StudyOutputError(f"{self.out}: another study (pid {holder}) is writing this folder; wait "
+                                           "for it to finish or give another --out") from None
+                # The holder before us may have removed the file after we opened it: lock the file on disk.
+                try:
+                    same = os.path.samestat(os.fstat(fd), os.stat(self.lock_path))
+                except FileNotFoundError:
+                    same = False
+                if same:
+                    self._fd = fd
+                    break
+                os.close(fd)
+        os.ftruncate(self._fd, 0)
+        os.write(self._fd, f"{os.getpid()}\n".encode())
+
+    def _unlock(self):
+        if self._fd is not None:
+            try:
+                os.unlink(self.lock_path)  # while still holding it, so no one locks a removed file
+            except OSError:
+                pass
+            os.close(self._fd)
+            self._fd = None
+
+    def _clean_stale(self):
+        """Leftovers of a study killed outright (we hold the lock, so no one else is writing them)."""
+        for p in self.parent.glob(f".{self.name}.old-*"):
+            if not self.out.exists():  # killed between the two renames: the backup is the previous study
+                os.rename(p, self.out)
+            else:
+                shutil.rmtree(p, ignore_errors=True)
+        for p in self.parent.glob(f".{self.name}.tmp-*"):
+            shutil.rmtree(p, ignore_errors=True)
+
+
+def _raise_exit(signum, frame):
+    raise SystemExit(128 + signum)
+
+
+def _exchange(a, b):
+    """Swap two paths atomically (Linux ``renameat2(RENAME_EXCHANGE)``); ``False`` where not available."""
+    if not sys.platform.startswith("linux"):
+        return False
+    import ctypes
+
+    try:
+        fn = ctypes.CDLL(None, use_errno=True).renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    if fn(at_fdcwd, os.fsencode(str(a)), at_fdcwd, os.fsencode(str(b)), rename_exchange) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP, errno.EXDEV):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+# ------------------------------------------------------------------ the study, step by step
+STEPS = ["load system", "mounts and static deflection", "real modes", "complex modes", "requirements and notes",
+         "decoupling", "FRFs (two methods)", "sinusoidal optimum", "controller designs", "plots", "report"]
+
+
+@dataclass
+class _Plan:
+    """Everything a study needs, validated before any work."""
+
+    path: Path
+    system: object
+    settings: StudySettings
+    requirements: object
+    designs: _DesignPlan
+    folder: _OutputFolder
+    description: str = ""
+
+
+def _plan(system, out_dir, *, torque_nm, band_hz, f_max_hz, static_torque_nm, requirements, designs):
+    from .io.files import read_toml
+    from .io.requirements import load_requirements, requirements_from_dict
+
+    path = resolve_system(system)
+    sysobj = load_system(path)  # fails here, before any work, on a bad file
+    data = read_toml(path, what="system file")
+    req = load_requirements(requirements) if requirements is not None else requirements_from_dict(data, str(path))
+    if static_torque_nm is None:
+        static_torque_nm = req.static.torque_nm if req is not None and req.static is not None else \
+            DEFAULT_STATIC_TORQUE_NM
+    gravity = req.static.gravity if req is not None and req.static is not None else STANDARD_GRAVITY
+    settings = StudySettings(torque_nm=torque_nm, band_hz=band_hz, f_max_hz=f_max_hz,
+                             static_torque_nm=static_torque_nm, gravity=gravity)
+    plan = _plan_designs(sysobj, path, [Path(d) for d in designs] if designs is not None else None)
+    folder = _OutputFolder(out_dir)
+    folder.check()
+    return _Plan(path=Path(path), system=sysobj, settings=settings, requirements=req, designs=plan, folder=folder,
+                 description=data.get("description", ""))
+
+
+def _system_info(plan):
+    s = plan.system
+    plant_states = None
+    try:
+        plant_states = int(s.plant().nstates)
+    except ActiveMountError:
+        pass
+    shipped = plan.path.resolve().parent == shipped_dir("systems").resolve()
+    return dict(name=s.name, file=str(plan.path), shipped=shipped, description=plan.description,
+                n_mounts=len(s.mounts), mounts=s.mount_names, dof=s.dof_names,
+                active_inputs=[u for u, _ in s.active_inputs], plant_states=plant_states,
+                mass_kg=float(s.powertrain.mass))
+
+
+def _passive_spectra(system, f, T0):
+    """Transmitted forces (N) at torque ``T0`` by direct inversion and, when realizable, by the state space."""
+    from .active_input import force_outputs
+
+    forces = force_outputs(system)
+    H_direct = np.asarray(system.frf(f, outputs=forces, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
+    H_ss, agree = None, None
+    try:
+        H_ss = np.asarray(system.frf(f, outputs=forces, inputs=["T"], method="statespace").frdata)[:, 0, :] * T0
+    except ActiveMountError:  # no realization (tabulated elements, a base FRF): direct only
+        pass
+    if H_ss is not None:
+        peak = np.max(np.abs(H_direct), axis=1, keepdims=True)
+        ok = peak[:, 0] > 1e-12 * peak.max()
+        agree = float(np.max(np.abs(H_ss - H_direct)[ok] / peak[ok]))
+    return forces, H_direct, H_ss, agree
+
+
+def _rss_per_mount(system, H):
+    return {m: np.sqrt(np.sum(np.abs(H[3 * i:3 * i + 3]) ** 2, axis=0)) for i, m in enumerate(system.mount_names)}
+
+
+def _frf_section(system, f, forces, H_direct, H_ss, agree):
+    ipk = np.argmax(np.abs(H_direct), axis=1)
+    from .results import complex_to_dict
+
+    return json_safe(dict(
+        outputs=forces, max_rel_difference_statespace_vs_direct=agree,
+        peak_force_n={o: float(np.abs(H_direct[k, ipk[k]])) for k, o in enumerate(forces)},
+        peak_frequency_hz={o: float(f[ipk[k]]) for k, o in enumerate(forces)},
+        spectra=dict(f_hz=f, direct_n=complex_to_dict(H_direct),
+                     statespace_n=None if H_ss is None else complex_to_dict(H_ss),
+                     per_mount_rss_direct_n=_rss_per_mount(system, H_direct),
+                     per_mount_rss_statespace_n=None if H_ss is None else _rss_per_mount(system, H_ss))))
+
+
+def _decoupling_section(cplx, dec, band):
+    f = dec.f_hz
+    r = cplx.roll_mode
+    inband = (f >= band[0]) & (f <= band[1])
+    return json_safe(dict(
+        tra_direction=cplx.tra_direction, roll_mode=r + 1, roll_frequency_hz=cplx.natural_frequency_hz[r],
+        roll_tra_kinetic_energy_percent=cplx.tra_ked[r], tra_alignment_deg=cplx.tra_alignment_deg,
+        response_tra_share_percent_min_in_band=float(np.min(dec.tra_share[inband])), response=dec.to_dict()))
+
+
+def _sinusoidal_section(sin):
+    if sin is None:
+        return None
+    d = json_safe(sin.to_dict())
+    d.update(reduction_db_band=float(10 * np.log10(sin.cost_passive.sum() / sin.cost_active.sum())),
+             max_stroke_mm=float(sin.X_A.max() * 1e3), cost_passive_n2=json_safe(sin.cost_passive),
+             cost_active_n2=json_safe(sin.cost_active))
+    return d
+
+
+def _controller_entries(designs, evals, groups, fb, forces, band, T0):
     out = []
-    for name, objective, kw in default_design_specs(system, band_hz):
-        gp = syn.generalized_plant(plant, **kw)
-        fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": syn.lqg}[objective]
-        out.append(fn(gp, name=name, band_hz=tuple(band_hz)))
+    for i, same, diff in groups:
+        d, ev = designs[i], evals[i]
+        e_ol = np.sum(np.abs(ev.open_loop[:, 0, :]) ** 2)
+        e_cl = np.sum(np.abs(ev.closed_loop[:, 0, :]) ** 2)
+        dband = tuple(d.band_hz) if d.band_hz else band
+        evd = d.evaluate(f_hz=np.linspace(*dband, 181), outputs=forces, inputs=["T"], bands_hz=[dband],
+                         input_amplitude={"T": T0})
+        red_design = 10 * np.log10(np.sum(np.abs(evd.open_loop) ** 2) / np.sum(np.abs(evd.closed_loop) ** 2))
+        entry = d.to_dict(evaluation=False)
+        entry.update(
+            design_band_hz=list(dband), reduction_db_band=float(10 * np.log10(e_ol / e_cl)),
+            reduction_db_design_band=float(red_design), actuator_peak_m=float(np.max(np.abs(ev.actuator))),
+            same_as=[designs[j].name for j in same], same_max_rel_difference=diff if same else None,
+            spectra=dict(f_hz=fb, cost_closed_loop_n2=np.sum(np.abs(ev.closed_loop[:, 0, :]) ** 2, axis=0),
+                         stroke_m={u: np.abs(ev.actuator[k, 0, :]) for k, u in enumerate(ev.controls)}))
+        out.append(json_safe(entry))
     return out
 
 
-# ------------------------------------------------------------------ helpers
-def _num(x):
-    if x is None:
-        return None
-    x = float(x)
-    return x if np.isfinite(x) else None
+def _compute(plan, prog):
+    """Every analysis of the study: ``(results dict, objects for the plots)``."""
+    from .active_input import optimal_sinusoidal_input
+    from .assessment import (
+        check_requirements,
+        frequency_shift_notes,
+        mount_table,
+        negative_energy_notes,
+        static_deflection,
+    )
+
+    s, st = plan.system, plan.settings
+    band, T0 = st.band_hz, st.torque_nm
+    res = dict(schema_version=SCHEMA_VERSION, activemount_version=__version__, run_id=uuid.uuid4().hex,
+               settings=st.to_dict())
+    prog.step("load system")
+    res["system"] = _system_info(plan)
+
+    prog.step("mounts and static deflection")
+    res["mounts"] = mount_table(s, f_hz=band).to_dict()
+    static = static_deflection(s, st.static_torque_nm, st.gravity)
+    res["static_deflection"] = static.to_dict()
+
+    prog.step("real modes")
+    real = s.modes("real")
+    prog.step("complex modes")
+    cplx = s.modes("complex")
+    res["modes"] = dict(real=real.to_dict(), complex=cplx.to_dict())
+
+    prog.step("requirements and notes")
+    notes = frequency_shift_notes(s, real, cplx) + negative_energy_notes(s, [real, cplx])
+    res["notes"] = [n.to_dict() for n in notes]
+    req = plan.requirements
+    res["requirements"] = None if req is None else check_requirements(s, req.constraints, real, cplx, static,
+                                                                      source=req.source).to_dict()
+
+    prog.step("decoupling")
+    f = np.geomspace(min(1.0, band[0]), st.f_max_hz, 500)  # from 1 Hz, or lower for a band that starts lower
+    dec = s.decoupling(f)
+    res["decoupling"] = _decoupling_section(cplx, dec, band)
+
+    prog.step("FRFs (two methods)")
+    forces, H_direct, H_ss, agree = _passive_spectra(s, f, T0)
+    res["frf"] = _frf_section(s, f, forces, H_direct, H_ss, agree)
+
+    prog.step("sinusoidal optimum")
+    fb = np.linspace(band[0], band[1], 181)
+    sin = optimal_sinusoidal_input(s, fb, torque_nm=T0) if s.active_inputs else None
+    res["sinusoidal_optimum"] = _sinusoidal_section(sin)
+
+    prog.step("controller designs")
+    designs = _synthesise(plan.designs, s, band) if plan.designs.source != "none" else []
+    evals = [d.evaluate(f_hz=fb, outputs=forces, inputs=["T"], bands_hz=[band], input_amplitude={"T": T0})
+             for d in designs]
+    groups = _identical_controllers(designs, np.geomspace(0.5, 500.0, 300)) if designs else []
+    res["designs"] = dict(rule=DEFAULT_DESIGNS_RULE, source=plan.designs.source, notes=plan.designs.notes)
+    res["controllers"] = _controller_entries(designs, evals, groups, fb, forces, band, T0)
+    objects = dict(real=real, cplx=cplx, dec=dec, f=f, H_direct=H_direct, H_ss=H_ss, fb=fb, sin=sin,
+                   designs=designs, evals=evals, groups=groups)
+    return res, objects
 
 
-# ------------------------------------------------------------------ study
-STEPS = ["load system", "real modes", "complex modes", "decoupling", "FRFs (two methods)",
-         "sinusoidal optimum", "controller designs", "plots", "report"]
+def _figures(plan, o):
+    from .plotting.study import plot_active_forces, plot_passive_forces, plot_stroke
+
+    s, T0 = plan.system, plan.settings.torque_nm
+    figs = {"ked": o["cplx"].plot("heatmap"), "decoupling": o["dec"].plot(),
+            "forces_passive": plot_passive_forces(s, o["f"], o["H_direct"], o["H_ss"], T0)}
+    if s.active_inputs:
+        kept = [i for i, _, _ in o["groups"]]
+        designs = [o["designs"][i] for i in kept]
+        evals = [o["evals"][i] for i in kept]
+        labels = [_label(o["designs"], i, same) for i, same, _ in o["groups"]]
+        figs["forces_active"] = plot_active_forces(o["fb"], o["sin"], designs, evals, T0, labels=labels)
+        figs["stroke"] = plot_stroke(o["fb"], o["sin"], designs, evals, labels=labels)
+    return figs
 
 
-def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band_hz=(5.0, 50.0),
-              designs=None, quiet=False, progress=None, f_max_hz=200.0):
+def _label(designs, i, same):
+    d = designs[i]
+    text = f"{d.name} ({d.objective}, {d.method})"
+    return text + "".join(f" = {designs[j].name}" for j in same)
+
+
+def _sha256(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band_hz=(5.0, 50.0), designs=None,
+              requirements=None, static_torque_nm=None, quiet=False, progress=None, f_max_hz=200.0):
     """Run the whole study of one mounting system and write its report.
 
     Parameters
@@ -152,14 +744,23 @@ def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band
         System file, or the name of a shipped system; default the shipped
         1-active/3-passive powertrain.
     out_dir : str or Path
-        Folder for the report, plots and ``results.json`` (created).
+        Folder for the report, plots and ``results.json``: a new folder, or one
+        that holds a previous study (replaced when the new one is complete).
     torque_nm : float
         Engine torque amplitude (N m) of the force spectra.
     band_hz : (float, float)
         Band of the active-control figures (Hz).
     designs : list of path, optional
-        Design files; default: the shipped designs for this system, or, for
-        another system with active mounts, :func:`default_design_specs`.
+        Design files: each is applied to ``system`` (its weights and signals,
+        the controller synthesised on ``system``'s plant).  Default:
+        :data:`DEFAULT_DESIGNS_RULE`.
+    requirements : path, optional
+        Requirements file (:mod:`activemount.io.requirements`); default the
+        ``[[requirements]]`` of the system file, if any.
+    static_torque_nm : float, optional
+        Static reaction torque (N m) of the static-deflection load cases;
+        default the requirements' ``[static]`` torque, else
+        :data:`DEFAULT_STATIC_TORQUE_NM`.
     quiet : bool
         No progress bar.
     progress : Progress, optional
@@ -174,149 +775,39 @@ def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band
     Raises
     ------
     SystemFileError
-        A bad system file, before any computation.
+        A bad system, requirements or design file, before any computation.
+    ParameterError
+        Bad settings, a design that does not fit the system, an ``out_dir``
+        that is not a study folder: before any computation.
+    StudyOutputError
+        The folder cannot be written (the path and the reason), or another
+        study is writing it.
     """
-    path = resolve_system(system)
-    T0 = check("torque_nm", torque_nm, shape=(), positive=True)
-    band = tuple(check("band_hz", band_hz, shape=(2,), positive=True, increasing=True))
-    # the FRF grid must cover the band, or the in-band decoupling figure is taken over part of it
-    f_max = check("f_max_hz", f_max_hz, shape=(), lower=band[1])
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise ParameterError(f"--out: '{out}' exists and is not a folder")
-    sysobj = load_system(path)  # fails here, before any work, on a bad file
-    design_files = [Path(d) for d in designs] if designs is not None else None
-    if design_files is not None:
-        from .io.design import load_design
-
-        for d in design_files:
-            load_design(d)  # validate up front too
-    out.mkdir(parents=True, exist_ok=True)
+    plan = _plan(system, out_dir, torque_nm=torque_nm, band_hz=band_hz, f_max_hz=f_max_hz,
+                 static_torque_nm=static_torque_nm, requirements=requirements, designs=designs)
     prog = progress or Progress(STEPS, enabled=False if quiet else None)
-    files, figs = {}, {}
-    res = dict(schema_version=1, activemount_version=__version__,
-               settings=dict(torque_nm=T0, band_hz=list(band), f_max_hz=f_max))
     try:
-        prog.step("load system")
-        plant_states = None
-        try:
-            plant_states = int(sysobj.plant().nstates)
-        except ActiveMountError:
-            pass
-        res["system"] = dict(name=sysobj.name, file=str(path), n_mounts=len(sysobj.mounts),
-                             mounts=[m.name for m in sysobj.mounts], dof=sysobj.dof_names,
-                             active_inputs=[u for u, _ in sysobj.active_inputs], plant_states=plant_states,
-                             mass_kg=sysobj.powertrain.mass)
+        with plan.folder as folder:
+            res, objects = _compute(plan, prog)
+            prog.step("plots")
+            from .plotting import save_figure
 
-        prog.step("real modes")
-        real = sysobj.modes("real")
-        prog.step("complex modes")
-        cplx = sysobj.modes("complex")
-        res["modes"] = dict(real=real.to_dict(), complex=cplx.to_dict(),
-                            internal_modes_hz=sorted(float(v) for v in np.abs(cplx.internal_eigenvalues) / (2 * np.pi)))
-        for key, r in (("real", real), ("complex", cplx)):
-            for m, dom, idx, tk in zip(res["modes"][key]["modes"], r.dominant_dof, r.decoupling_index, r.tra_ked):
-                m["dominant_dof"] = dom
-                m["decoupling_index_percent"] = float(idx)
-                m["tra_kinetic_energy_percent"] = float(tk)
+            files = {}
+            for name, fig in _figures(plan, objects).items():
+                files[f"{name}.png"] = folder.write(f"{name}.png", lambda p, fig=fig: save_figure(fig, p))
+            prog.step("report")
+            from .report import write_reports
 
-        prog.step("decoupling")
-        f = np.geomspace(min(1.0, band[0]), f_max, 500)  # from 1 Hz, or lower for a band that starts lower
-        dec = sysobj.decoupling(f)
-        r = cplx.roll_mode
-        res["decoupling"] = dict(
-            tra_direction=[float(v) for v in cplx.tra_direction], roll_mode=r + 1,
-            roll_frequency_hz=float(cplx.natural_frequency_hz[r]),
-            roll_tra_kinetic_energy_percent=float(cplx.tra_ked[r]),
-            tra_alignment_deg=float(cplx.tra_alignment_deg),
-            response_tra_share_percent_min_in_band=float(np.min(dec.tra_share[(f >= band[0]) & (f <= band[1])])),
-        )
-
-        prog.step("FRFs (two methods)")
-        forces = force_outputs(sysobj)
-        H_direct = np.asarray(sysobj.frf(f, outputs=forces, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
-        H_ss, agree = None, None
-        if plant_states is not None:
-            H_ss = np.asarray(sysobj.frf(f, outputs=forces, inputs=["T"], method="statespace").frdata)[:, 0, :] * T0
-            peak = np.max(np.abs(H_direct), axis=1, keepdims=True)
-            ok = peak[:, 0] > 1e-12 * peak.max()
-            agree = float(np.max(np.abs(H_ss - H_direct)[ok] / peak[ok]))
-        ipk = np.argmax(np.abs(H_direct), axis=1)
-        res["frf"] = dict(outputs=forces, max_rel_difference_statespace_vs_direct=agree,
-                          peak_force_n={o: float(np.abs(H_direct[k, ipk[k]])) for k, o in enumerate(forces)},
-                          peak_frequency_hz={o: float(f[ipk[k]]) for k, o in enumerate(forces)})
-
-        prog.step("sinusoidal optimum")
-        sin = None
-        fb = np.linspace(band[0], band[1], 181)
-        if sysobj.active_inputs:
-            sin = optimal_sinusoidal_input(sysobj, fb, torque_nm=T0)
-            res["sinusoidal_optimum"] = dict(
-                inputs=sin.inputs, frequency_hz=fb.tolist(), X_A_m=sin.X_A.tolist(), phi_A_rad=sin.phi_A.tolist(),
-                reduction_db_band=float(10 * np.log10(sin.cost_passive.sum() / sin.cost_active.sum())),
-                max_stroke_mm=float(sin.X_A.max() * 1e3))
-        else:
-            res["sinusoidal_optimum"] = None
-
-        prog.step("controller designs")
-        design_results = []
-        if sysobj.active_inputs:
-            if design_files is None:
-                design_files = designs_for(path)
-            if design_files:
-                from .io.design import run_design
-
-                design_results = [run_design(d) for d in design_files]
-            else:
-                design_results = _run_default_designs(sysobj, band)
-        ctrl, evals = [], []
-        for d in design_results:
-            ev = d.evaluate(f_hz=fb, outputs=forces, inputs=["T"], bands_hz=[band], input_amplitude={"T": T0})
-            e_ol = np.sum(np.abs(ev.open_loop[:, 0, :]) ** 2)
-            e_cl = np.sum(np.abs(ev.closed_loop[:, 0, :]) ** 2)
-            dband = tuple(d.band_hz) if d.band_hz else band
-            evd = d.evaluate(f_hz=np.linspace(*dband, 181), outputs=forces, inputs=["T"], bands_hz=[dband],
-                             input_amplitude={"T": T0})
-            red_design = 10 * np.log10(np.sum(np.abs(evd.open_loop) ** 2) / np.sum(np.abs(evd.closed_loop) ** 2))
-            ctrl.append(dict(name=d.name, objective=d.objective, method=d.method,
-                             achieved_norm=_num(d.achieved_norm), claimed_norm=_num(d.claimed_norm),
-                             stable=bool(d.stable), controller_order=int(d.controller.nstates),
-                             margins={k: (_num(v) if isinstance(v, (int, float, np.floating)) else str(v))
-                                      for k, v in d.margins.items()},
-                             solve_time_s=float(d.solve_time_s),
-                             reduction_db_band=float(10 * np.log10(e_ol / e_cl)),
-                             design_band_hz=[float(dband[0]), float(dband[1])],
-                             reduction_db_design_band=float(red_design),
-                             actuator_peak_m=float(np.max(np.abs(ev.actuator)))))
-            evals.append(ev)
-        res["controllers"] = ctrl
-
-        prog.step("plots")
-        from . import plotting
-        from .plotting.study import plot_active_forces, plot_passive_forces, plot_stroke
-
-        figs["ked"] = cplx.plot("heatmap")
-        figs["decoupling"] = dec.plot()
-        figs["forces_passive"] = plot_passive_forces(sysobj, f, H_direct, H_ss, T0)
-        if sysobj.active_inputs:
-            figs["forces_active"] = plot_active_forces(fb, sin, design_results, evals, T0)
-            figs["stroke"] = plot_stroke(fb, sin, design_results, evals)
-        for name, fig in figs.items():
-            p = out / f"{name}.png"
-            plotting.save_figure(fig, p)
-            files[f"{name}.png"] = p
-
-        prog.step("report")
-        files["results.json"] = out / "results.json"
-        files["report.md"] = out / "report.md"
-        files["report.html"] = out / "report.html"
-        res["files"] = sorted(files)
-        with open(files["results.json"], "w") as fh:
-            json.dump(res, fh, indent=2)
-        from .report import write_reports
-
-        write_reports(res, real, cplx, out, files)
+            files["report.md"] = folder.out / "report.md"
+            files["report.html"] = folder.out / "report.html"
+            files["results.json"] = folder.out / "results.json"
+            res["files"] = sorted(files)
+            folder.write("report.md", lambda p: write_reports(res, folder.tmp))
+            # results.json last: it lists every other file with its hash, so a complete one vouches for the folder
+            res["file_sha256"] = {n: _sha256(folder.path(n)) for n in sorted(files) if n != "results.json"}
+            text = dumps(res, indent=1)
+            folder.write("results.json", lambda p: p.write_text(text))
+            folder.commit()
     finally:
         prog.close()
-    return StudyResult(out_dir=out, files=files, results=res, design_results=design_results)
-
+    return StudyResult(out_dir=folder.out, files=files, results=json.loads(text), design_results=objects["designs"])

@@ -59,3 +59,21 @@ def test_top_level_help_describes_the_package(capsys):
         main(["--help"])
     out = capsys.readouterr().out
     assert "mounting systems" in out and "activemount study" in out and "Command line:" not in out
+
+
+@pytest.mark.timeout(300)
+def test_commands_that_build_no_plant_import_no_python_control(tmp_path):
+    # real modes, robustness sweeps and layout optimisation work on constant-rate matrices; python-control
+    # (and the matplotlib.pyplot it imports) is for plants, FRD results and controllers
+    from helpers import REPO
+
+    code = ("import sys; from activemount.cli import main\n"
+            "try: main(sys.argv[1:])\n"
+            "except SystemExit as e: assert not e.code, e.code\n"
+            "sys.stderr.write('CONTROL' if 'control' in sys.modules else 'NONE')")
+    for argv in (["modes", str(REPO / "systems" / "transverse_4mount.toml"), "--undamped"],
+                 ["sweep", str(REPO / "designs" / "robustness_sweep.toml"), "--samples", "500", "--no-progress"],
+                 ["optimize", str(REPO / "designs" / "layout_optimisation.toml"), "--starts", "1"]):
+        out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, timeout=240,
+                             cwd=tmp_path)
+        assert out.returncode == 0 and out.stderr.endswith("NONE"), (argv[0], out.stderr[-500:])

@@ -202,3 +202,14 @@ def test_decoupler_needs_both_parameters():
 def test_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
         MOUNT_D.k_r = 1.0
+
+
+def test_zero_frequency_damping_closed_form_equals_the_state_space_derivative(mount_d):
+    # c(0) = dIm K/d omega at 0: the closed form of HydraulicMount against the generic dK/ds of its block
+    from activemount.mounts.elements import Element
+
+    for m in (mount_d, mount_d.replace(R_i=0.0), mount_d.replace(b_r=0.0, R_i=2 * mount_d.R_i)):
+        assert m._zero_frequency_damping() == pytest.approx(Element._zero_frequency_damping(m), rel=1e-12)
+    # and the limit of Im K / omega
+    w = 2 * np.pi * 1e-4
+    assert mount_d.rates(0.0)[1] == pytest.approx(mount_d.dynamic_stiffness(1e-4).imag / w, rel=1e-7)

@@ -32,6 +32,7 @@ LAYERS = {
     "activemount.system": 2,
     "activemount.sweep": 3,
     "activemount.active_input": 3,
+    "activemount.assessment": 3,
     "activemount.sdof": 3,
     "activemount.reproductions": 3,
     "activemount.feedforward": 3,

@@ -1,5 +1,7 @@
-"""The main job: `activemount study` writes every promised file, valid JSON, an HTML that renders."""
+"""The main job: `activemount study` writes every promised file, valid JSON, an HTML that renders, and a
+report that follows the system given (designs synthesised on it, whatever its file is called)."""
 
+import hashlib
 import json
 import os
 import re
@@ -16,43 +18,104 @@ from helpers import BAD, REPO, run_cli
 
 PROMISED = {"report.md", "report.html", "results.json", "ked.png", "decoupling.png", "forces_passive.png",
             "forces_active.png", "stroke.png"}
+DEFAULT = REPO / "systems" / "powertrain_1active_3passive.toml"
 
 
 @pytest.fixture(scope="module")
 def default_study(tmp_path_factory):
-    out = tmp_path_factory.mktemp("study")
+    out = tmp_path_factory.mktemp("study") / "default"
     return run_study(out_dir=out, quiet=True)
+
+
+def _manifest_holds(folder):
+    """Every file of a study folder is the one its results.json lists, byte for byte."""
+    data = json.loads((folder / "results.json").read_text())
+    names = {p.name for p in folder.iterdir()}
+    assert names == set(data["files"]), names ^ set(data["files"])
+    for name, sha in data["file_sha256"].items():
+        assert hashlib.sha256((folder / name).read_bytes()).hexdigest() == sha, name
+    assert data["run_id"] in (folder / "report.md").read_text()
+    return data
 
 
 def test_writes_every_promised_file(default_study):
     files = {p.name for p in default_study.out_dir.iterdir()}
-    assert PROMISED <= files
+    assert PROMISED == files
     for name in PROMISED:
         assert (default_study.out_dir / name).stat().st_size > 1000, name
+    _manifest_holds(default_study.out_dir)
+    leftovers = [p.name for p in default_study.out_dir.parent.iterdir() if p.name.startswith(".default")]
+    assert not leftovers, "no lock file or temporary folder stays behind"
 
 
 def test_results_validate_against_schema(default_study):
     jsonschema = pytest.importorskip("jsonschema")
     data = json.loads((default_study.out_dir / "results.json").read_text())
     jsonschema.validate(data, json.loads(SCHEMA_PATH.read_text()))
+    schema = json.loads(SCHEMA_PATH.read_text())
+    assert set(schema["required"]) == set(data) == set(schema["properties"]), "schema and results.json in step"
 
 
 def test_results_are_the_physics(default_study):
     r = default_study.results
-    system = am.load_system(REPO / "systems" / "powertrain_1active_3passive.toml")
+    system = am.load_system(DEFAULT)
     np.testing.assert_allclose([m["natural_frequency_hz"] for m in r["modes"]["complex"]["modes"]],
                                system.modes().natural_frequency_hz, rtol=1e-12)
     assert r["frf"]["max_rel_difference_statespace_vs_direct"] < 1e-6
     assert r["sinusoidal_optimum"]["reduction_db_band"] > 0
-    assert r["controllers"], "the default system ships controller designs"
+    assert r["controllers"], "the default system has controller designs"
     for c in r["controllers"]:
         assert c["stable"] and c["achieved_norm"] > 0
 
 
-def test_report_mentions_the_key_content(default_study):
+def test_results_keep_the_spectra_the_plots_show(default_study):
+    r = default_study.results
+    system = am.load_system(DEFAULT)
+    sp = r["frf"]["spectra"]
+    f = np.array(sp["f_hz"])
+    H = np.array(sp["direct_n"]["re"]) + 1j * np.array(sp["direct_n"]["im"])
+    ref = np.asarray(system.frf(f, outputs=r["frf"]["outputs"], inputs=["T"], method="direct").frdata)[:, 0, :]
+    np.testing.assert_allclose(H, ref * r["settings"]["torque_nm"], rtol=1e-12)
+    rss = np.sqrt(np.sum(np.abs(H[:3]) ** 2, axis=0))
+    np.testing.assert_allclose(sp["per_mount_rss_direct_n"]["engine"], rss, rtol=1e-12)
+    dec = system.decoupling(f)
+    np.testing.assert_allclose(r["decoupling"]["response"]["tra_share_percent"], dec.tra_share, rtol=1e-10)
+    for c in r["controllers"]:
+        assert len(c["spectra"]["cost_closed_loop_n2"]) == len(c["spectra"]["f_hz"]) == 181
+        assert set(c["spectra"]["stroke_m"]) == {"engine_u"}
+
+
+def test_identical_controllers_are_merged_and_said_so(default_study):
+    # LQG with the H2 design's weights is the H2-optimal controller: one line, one row, both names.
+    r = default_study.results
+    names = [c["name"] for c in r["controllers"]]
+    assert len(default_study.design_results) == 3 and len(names) == 2
+    h2 = next(c for c in r["controllers"] if c["objective"] == "h2")
+    assert h2["same_as"] == ["powertrain LQG"] and h2["same_max_rel_difference"] < 1e-6
+    lqg = next(d for d in default_study.design_results if d.objective == "lqg")
+    h2d = next(d for d in default_study.design_results if d.objective == "h2")
+    w = 2j * np.pi * np.geomspace(1.0, 200.0, 50)
+    np.testing.assert_allclose(np.asarray(lqg.controller(w)), np.asarray(h2d.controller(w)), rtol=1e-5)
     md = (default_study.out_dir / "report.md").read_text()
-    for needle in ("Eigensolutions", "TRA direction", "Transmitted forces", "Active control", "achieved norm"):
-        assert needle in md
+    assert "powertrain LQG is the same controller as powertrain H2" in md
+
+
+def test_report_has_what_a_mounting_system_designer_needs(default_study):
+    md = (default_study.out_dir / "report.md").read_text()
+    for needle in ("## Mounts", "## Static deflection", "## Requirements", "Eigensolutions", "TRA direction",
+                   "Transmitted forces", "Active control", "achieved norm", "Default rule:",
+                   "active-hydraulic (active_mount_D)"):
+        assert needle in md, needle
+    # the pitch mode's move from static rates to the complex mode is explained with its numbers
+    r = default_study.results
+    shift = next(n for n in r["notes"] if n["topic"] == "frequency shift")
+    v = shift["values"]
+    assert v["dominant_dof"] == "ry" and v["element"] == "engine_r"
+    assert v["static_rates_hz"] == pytest.approx(r["modes"]["real"]["modes"][5]["natural_frequency_hz"])
+    assert abs(v["real_at_complex_rates_hz"] - v["complex_hz"]) < 0.01 * v["complex_hz"]
+    assert f"{v['static_rates_hz']:.1f} Hz with static rates but {v['complex_hz']:.1f} Hz" in md
+    neg = [n for n in r["notes"] if n["topic"] == "negative kinetic energy"]
+    assert neg and all(n["values"]["own_term_percent"] >= 0 for n in neg)
     html = (default_study.out_dir / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 5 and "<table>" in html
     assert not re.search(r'src="(?!data:)', html), "the HTML must be self-contained"
@@ -98,6 +161,7 @@ def test_cli_study_user_system_without_active_mount(tmp_path, capsys):
     assert rc == 0, err
     data = json.loads((tmp_path / "s" / "results.json").read_text())
     assert data["sinusoidal_optimum"] is None and data["controllers"] == []
+    assert data["designs"]["source"] == "none"
     assert "forces_active.png" not in data["files"]
 
 
@@ -118,7 +182,7 @@ def test_default_designs_measure_the_active_axis_force_for_any_mount_name():
 
     from activemount.study import default_design_specs
 
-    s = am.load_system(REPO / "systems" / "powertrain_1active_3passive.toml")
+    s = am.load_system(DEFAULT)
     s = dataclasses.replace(s, mounts=(dataclasses.replace(s.mounts[0], name="engine_right"),) + s.mounts[1:])
     (u, e), = s.active_inputs
     assert s.element_names[e] == "engine_right_r"
@@ -131,3 +195,292 @@ def test_frf_grid_must_cover_the_band(tmp_path):
     with pytest.raises(am.errors.ParameterError, match=r"'f_max_hz' = 40 .*>= 50"):
         run_study(out_dir=tmp_path / "s", quiet=True, f_max_hz=40.0)
     assert not (tmp_path / "s").exists()
+
+
+# ----------------------------------------------------------------- designs follow the system studied
+def _softer_front(tmp_path):
+    text = DEFAULT.read_text().replace("stiffness = [80e3, 80e3, 100e3]", "stiffness = [50e3, 50e3, 60e3]", 1)
+    assert text != DEFAULT.read_text()
+    p = tmp_path / "softer_front.toml"
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.timeout(300)
+def test_design_file_is_synthesised_on_the_system_given(tmp_path):
+    # The shipped H-infinity design was written for the default system; studied with a softer front mount,
+    # the controlled curve must follow the softer system (roll peak lower), not the design file's own system.
+    soft = _softer_front(tmp_path)
+    res = run_study(soft, tmp_path / "s", designs=[REPO / "designs" / "powertrain_hinf.toml"], quiet=True)
+    r = res.results
+    system = am.load_system(soft)
+    roll_soft = system.modes().natural_frequency_hz[system.modes().roll_mode]
+    roll_default = am.load_system(DEFAULT).modes().natural_frequency_hz[0]
+    assert roll_default - roll_soft > 0.5
+    (d,) = res.design_results
+    # designed on the softer plant: its generalized plant's physical plant is that system's plant
+    np.testing.assert_array_equal(np.asarray(d.generalized_plant.plant.A), np.asarray(system.plant().A))
+    f = np.array(r["controllers"][0]["spectra"]["f_hz"])
+    passive = np.array(r["sinusoidal_optimum"]["cost_passive_n2"])
+    controlled = np.array(r["controllers"][0]["spectra"]["cost_closed_loop_n2"])
+    low = f < 12.0
+    f_peak_passive, f_peak_controlled = f[low][np.argmax(passive[low])], f[low][np.argmax(controlled[low])]
+    assert abs(f_peak_passive - roll_soft) < 0.3
+    assert abs(f_peak_controlled - f_peak_passive) < 0.3 and abs(f_peak_controlled - roll_default) > 0.5
+    assert r["designs"]["source"] == "files"
+    assert "powertrain_hinf.toml, written for system file powertrain_1active_3passive.toml): its weights and " \
+        "signals applied to" in r["designs"]["notes"][0]
+    md = (res.out_dir / "report.md").read_text()
+    assert "the controller synthesised on" in md
+
+
+def test_design_that_does_not_fit_the_system_is_a_clear_error(tmp_path, capsys):
+    out = tmp_path / "s"
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--design",
+                          str(REPO / "designs" / "powertrain_hinf.toml"), "--out", str(out), "--quiet")
+    assert rc == 2 and err.count("\n") == 1, err
+    assert "cannot be applied to the system pendulum_3mount" in err and "'engine_u' (u)" in err
+    assert not out.exists()
+    rc, _o, err = run_cli(capsys, "study", "--design", str(REPO / "designs" / "sdof_hinf.toml"), "--out", str(out),
+                          "--quiet")
+    assert rc == 2 and "not a mounting system" in err and not out.exists()
+
+
+def _comparable(data):
+    """A study's results without what legitimately differs between runs (ids, paths, timings)."""
+    data = json.loads(json.dumps(data))
+    for k in ("run_id", "file_sha256"):
+        data.pop(k)
+    data["system"].pop("file")
+    data["system"].pop("shipped")  # whether the file is the shipped one: the report says so
+    if data["requirements"] is not None:
+        data["requirements"].pop("source")  # the system file's path: its requirements are in it
+    for c in data["controllers"]:
+        c.pop("solve_time_s")
+        c.pop("info", None)
+    return data
+
+
+@pytest.mark.timeout(600)
+def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tmp_path):
+    # default, the repository path, an unchanged copy elsewhere: one rule for the designs, the same study
+    copy = tmp_path / "elsewhere" / "my_powertrain.toml"
+    copy.parent.mkdir()
+    copy.write_text(DEFAULT.read_text())
+    by_path = run_study(DEFAULT, tmp_path / "a", quiet=True).results
+    by_copy = run_study(copy, tmp_path / "b", quiet=True).results
+    a, b, c = _comparable(default_study.results), _comparable(by_path), _comparable(by_copy)
+    assert a["designs"]["source"] == b["designs"]["source"] == c["designs"]["source"] == "shipped"
+    c["system"]["name"] = a["system"]["name"]  # the copy is named after its file
+    c["designs"]["notes"] = [n.replace("my_powertrain", a["system"]["name"]) for n in c["designs"]["notes"]]
+    assert a == b
+    assert json.dumps(a, sort_keys=True) == json.dumps(c, sort_keys=True).replace("my_powertrain",
+                                                                                   a["system"]["name"])
+
+
+# ----------------------------------------------------------------- requirements
+REQUIREMENTS = """
+[static]
+torque_nm = 150.0
+
+[[requirements]]
+quantity = "frequency"
+mode = "z"
+lower = 5.0
+upper = 7.0
+
+[[requirements]]
+quantity = "frequency"
+mode = "roll"
+lower = 7.0
+upper = 10.0
+
+[[requirements]]
+quantity = "tra_angle"
+upper = 10.0
+
+[[requirements]]
+quantity = "static_deflection"
+upper = 8.0
+
+[[requirements]]
+quantity = "damping_ratio"
+mode = "ry"
+lower = 0.05
+"""
+
+
+@pytest.mark.timeout(300)
+def test_requirements_file_is_checked_with_pass_and_fail(tmp_path, capsys):
+    req = tmp_path / "req.toml"
+    req.write_text(REQUIREMENTS)
+    rc, out, err = run_cli(capsys, "study", str(REPO / "systems" / "transverse_4mount.toml"), "--requirements",
+                           str(req), "--out", str(tmp_path / "s"), "--quiet")
+    assert rc == 0, err
+    data = json.loads((tmp_path / "s" / "results.json").read_text())
+    checks = {c["key"]: c for c in data["requirements"]["checks"]}
+    system = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+    real, cplx = system.modes("real"), system.modes("complex")
+    z = int(np.argmax(real.ked[2]))
+    assert checks["frequency[z]"]["value_static"] == pytest.approx(real.natural_frequency_hz[z], rel=1e-12)
+    assert checks["frequency[z]"]["pass_static"] is bool(5.0 <= real.natural_frequency_hz[z] <= 7.0)
+    assert checks["tra_angle"]["value_complex"] == pytest.approx(cplx.tra_alignment_deg, rel=1e-12)
+    assert checks["damping_ratio[ry]"]["value_static"] is None and checks["damping_ratio[ry]"]["pass_static"] is None
+    assert data["settings"]["static_torque_nm"] == 150.0
+    assert "requirements:" in out and "of 5 met" in out
+    md = (tmp_path / "s" / "report.md").read_text()
+    assert "| 5 <= frequency of mode z <= 7 Hz |" in md and ("FAIL" in md or "pass" in md)
+
+
+@pytest.mark.timeout(300)
+def test_optimised_system_file_is_studied_against_the_optimisation_constraints(tmp_path, capsys):
+    # optimize --system-out writes the constraints as the file's requirements; the study's static-rate values
+    # (single-system modes) equal the optimiser's (batched engine): two computations of the same quantities
+    sysfile = tmp_path / "optimised.toml"
+    rc = am.cli.main(["optimize", str(REPO / "designs" / "layout_optimisation.toml"), "--starts", "1", "--json",
+                      "--system-out", str(sysfile)])
+    opt = json.loads(capsys.readouterr().out)
+    assert rc in (0, 1)
+    rc, _out, err = run_cli(capsys, "study", str(sysfile), "--out", str(tmp_path / "s"), "--quiet")
+    assert rc == 0, err
+    data = json.loads((tmp_path / "s" / "results.json").read_text())
+    checks = {c["key"]: c for c in data["requirements"]["checks"]}
+    assert set(checks) == set(opt["constraints"])
+    for key, value in opt["constraints"].items():
+        assert checks[key]["value_static"] == pytest.approx(value, rel=1e-6, abs=1e-9), key
+    assert data["settings"]["static_torque_nm"] == 150.0
+
+
+# ----------------------------------------------------------------- the output folder
+def test_folder_holding_other_files_is_refused_before_work(tmp_path, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("my notes")
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out", str(out),
+                          "--quiet")
+    assert rc == 2 and "notes.txt" in err and "which no study wrote" in err
+    assert [p.name for p in out.iterdir()] == ["notes.txt"]
+
+
+def test_a_study_replaces_a_previous_one_completely(tmp_path):
+    out = tmp_path / "s"
+    first = run_study(REPO / "systems" / "transverse_4mount.toml", out, quiet=True).results
+    second = run_study(REPO / "systems" / "pendulum_3mount.toml", out, quiet=True).results
+    data = _manifest_holds(out)
+    assert data["run_id"] == second["run_id"] != first["run_id"]
+    assert data["system"]["name"] == "pendulum_3mount"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "nothing left beside the folder"
+
+
+def test_disk_full_names_the_path_and_keeps_the_previous_study(tmp_path, capsys, monkeypatch):
+    import errno
+
+    import activemount.plotting
+
+    out = tmp_path / "s"
+    run_study(REPO / "systems" / "pendulum_3mount.toml", out, quiet=True)
+    before = _manifest_holds(out)
+
+    def full(fig, path, dpi=130):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(activemount.plotting, "save_figure", full)
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out", str(out),
+                          "--quiet")
+    assert rc == 2 and err.count("\n") == 1, err
+    assert f"{out / 'ked.png'}: cannot write the study (No space left on device)" in err and "None" not in err
+    assert _manifest_holds(out)["run_id"] == before["run_id"], "the previous study is intact"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "the temporary folder is removed"
+
+
+def test_unwritable_place_names_the_path(tmp_path, capsys, monkeypatch):
+    import errno
+
+    import activemount.study as study
+
+    def denied(path, *a, **k):
+        raise PermissionError(errno.EACCES, "Permission denied", str(path))
+
+    monkeypatch.setattr(study.os, "mkdir", denied)
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out",
+                          str(tmp_path / "s"), "--quiet")
+    assert rc == 2 and "Permission denied" in err and str(tmp_path) in err and "None" not in err
+
+
+def test_a_folder_another_study_holds_is_a_clear_error(tmp_path, capsys):
+    fcntl = pytest.importorskip("fcntl")
+    out = tmp_path / "s"
+    lock = tmp_path / ".s.lock"
+    with open(lock, "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fh.write("4242\n")
+        fh.flush()
+        rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out", str(out),
+                              "--quiet")
+    assert rc == 2 and err.count("\n") == 1
+    assert f"{out}: another study (pid 4242) is writing this folder" in err
+    assert not out.exists()
+
+
+def _study_process(out, system="powertrain_1active_3passive"):
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    return subprocess.Popen([os.sys.executable, "-m", "activemount", "study", system, "--out", str(out), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+
+@pytest.mark.timeout(600)
+def test_two_concurrent_studies_into_one_folder_never_mix_files(tmp_path):
+    out = tmp_path / "s"
+    procs = [_study_process(out), _study_process(out, "transverse_4mount")]
+    results = [(p.wait(timeout=500), p.stdout.read(), p.stderr.read()) for p in procs]
+    codes = sorted(rc for rc, _, _ in results)
+    assert codes in ([0, 0], [0, 2]), results
+    for rc, _o, err in results:
+        if rc == 2:
+            assert "another study (pid" in err and err.count("\n") == 1, err
+    data = _manifest_holds(out)
+    assert data["system"]["name"] in ("powertrain_1active_3passive", "transverse_4mount")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"]
+
+
+def _wait_for(cond, proc, timeout=300.0):
+    import time
+
+    t0 = time.monotonic()
+    while not cond():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() - t0 < timeout, "timed out"
+        time.sleep(0.05)
+
+
+@pytest.mark.timeout(600)
+def test_a_killed_study_leaves_the_previous_result_or_nothing(tmp_path):
+    import signal
+
+    out = tmp_path / "s"
+    # nothing before: a study killed while writing its files leaves no folder that looks like a study
+    # (or, had it finished just before the kill, a complete one)
+    p = _study_process(out)
+    _wait_for(lambda: any(tmp_path.glob(f".s.tmp-{p.pid}-*/ked.png")), p)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=60)
+    assert not out.exists() or _manifest_holds(out)
+    shutil.rmtree(out, ignore_errors=True)
+    # a previous study: intact after a kill in the middle of the next one
+    run_study(REPO / "systems" / "pendulum_3mount.toml", out, quiet=True)  # also clears the killed run's leftovers
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"]
+    before = _manifest_holds(out)
+    p = _study_process(out)
+    _wait_for(lambda: any(tmp_path.glob(f".s.tmp-{p.pid}-*/ked.png")), p)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=60)
+    after = _manifest_holds(out)  # the previous study, or the next one complete: never a mixture
+    assert after["run_id"] == before["run_id"] or after["system"]["name"] == "powertrain_1active_3passive"
+    # SIGTERM while it computes: the study removes its temporary folder and leaves the folder as it was
+    before = after
+    p = _study_process(out)
+    _wait_for(lambda: any(tmp_path.glob(f".s.tmp-{p.pid}-*")), p)  # this run's, not a killed one's leftovers
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(timeout=60) == 128 + signal.SIGTERM
+    assert _manifest_holds(out)["run_id"] == before["run_id"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "no temporary folder or lock left"

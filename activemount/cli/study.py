@@ -17,12 +17,21 @@ def add_parser(sub):
     p.add_argument("system", nargs="?", default=None, metavar="SYSTEM.toml",
                    help=f"system file or shipped system name (default: {DEFAULT_SYSTEM})")
     p.add_argument("--out", default="activemount-study", metavar="DIR",
-                   help="output folder (default activemount-study)")
+                   help="output folder, new or holding a previous study, replaced only when the new study is "
+                   "complete (default activemount-study)")
     p.add_argument("--torque-nm", type=float, default=100.0, help="torque amplitude, N m (default 100)")
     p.add_argument("--band-hz", type=float, nargs=2, default=(5.0, 50.0), metavar=("LO", "HI"),
                    help="active-control band, Hz (default 5 50)")
     p.add_argument("--design", nargs="+", metavar="DESIGN.toml", default=None,
-                   help="design files (default: the shipped designs for the system)")
+                   help="design files, each applied to SYSTEM: its weights and signals, the controller synthesised "
+                   "on SYSTEM's plant (an error when SYSTEM lacks a signal it names); default: the shipped designs "
+                   "that fit SYSTEM's signals, else generic ones (the report states the rule)")
+    p.add_argument("--requirements", metavar="FILE", default=None,
+                   help="requirements file ([[requirements]], [static]; see activemount.io.requirements) checked "
+                   "with pass/fail marks; default the [[requirements]] of the system file")
+    p.add_argument("--static-torque-nm", type=float, default=None, metavar="NM",
+                   help="static reaction torque of the static-deflection load cases, N m (default: the "
+                   "requirements' [static] torque, else 150)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -30,8 +39,12 @@ def add_parser(sub):
 def run(args):
     from ..study import run_study
 
-    res = run_study(args.system, args.out, torque_nm=args.torque_nm, band_hz=args.band_hz, designs=args.design,
-                    quiet=args.quiet)
+    try:
+        res = run_study(args.system, args.out, torque_nm=args.torque_nm, band_hz=args.band_hz, designs=args.design,
+                        requirements=args.requirements, static_torque_nm=args.static_torque_nm, quiet=args.quiet)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"activemount: interrupted; {args.out} is as it was before this study\n")
+        return 130
     r = res.results
     w = sys.stdout.write
     w(f"{r['system']['name']}: study written to {res.out_dir}/\n")
@@ -40,12 +53,20 @@ def run(args):
     d = r["decoupling"]
     w(f"  roll mode {d['roll_mode']} at {d['roll_frequency_hz']:.2f} Hz, {d['roll_tra_kinetic_energy_percent']:.1f}% "
       f"about the TRA ({d['tra_alignment_deg']:.1f} deg off)\n")
+    w(f"  largest static mount deflection {r['static_deflection']['largest_deflection_mm']:.2f} mm (weight + "
+      f"{r['static_deflection']['torque_nm']:g} N m)\n")
+    if r["requirements"] is not None:
+        checks = r["requirements"]["checks"]
+        bad = [c["requirement"] for c in checks if c["pass_static"] is False or c["pass_complex"] is False]
+        w(f"  requirements: {len(checks) - len(bad)} of {len(checks)} met" + (f"; not met: {'; '.join(bad)}" if bad
+                                                                                else "") + "\n")
     if r["sinusoidal_optimum"]:
         w(f"  sinusoidal optimum: {r['sinusoidal_optimum']['reduction_db_band']:.1f} dB over the band\n")
     for ctl in r["controllers"]:
         # results.json holds null for a non-finite norm (e.g. an unstable closed loop)
         norm = "-" if ctl["achieved_norm"] is None else f"{ctl['achieved_norm']:.4g}"
-        w(f"  {ctl['name']}: {ctl['objective']} ({ctl['method']}), achieved norm {norm}, "
+        same = "".join(f" (= {n})" for n in ctl["same_as"])
+        w(f"  {ctl['name']}{same}: {ctl['objective']} ({ctl['method']}), achieved norm {norm}, "
           f"{ctl['reduction_db_band']:.2f} dB over the study band, {ctl['reduction_db_design_band']:.2f} dB over "
           f"its design band {ctl['design_band_hz'][0]:g}-{ctl['design_band_hz'][1]:g} Hz, "
           f"{'stable' if ctl['stable'] else 'UNSTABLE'}\n")

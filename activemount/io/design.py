@@ -332,12 +332,16 @@ class Design:
         except ParameterError as exc:
             raise SystemFileError(f"{self.path}: [signals]/[weights]/[noise]: {exc}") from None
 
-    def run(self):
-        """Synthesize: returns the :class:`DesignResult`."""
+    def run(self, plant=None):
+        """Synthesize: returns the :class:`DesignResult`.
+
+        ``plant`` (a ``control.StateSpace`` with the design's signal names) is
+        the plant to design for; default the design's own plant source.
+        """
         from ..synthesis.lqg import lqg
         from ..synthesis.synthesize import h2, hinf
 
-        gp = self.generalized_plant()
+        gp = self.generalized_plant(plant)
         common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
         opts = dict(self.options)
         opts.pop("scaling", None)

@@ -255,6 +255,15 @@ class HydraulicMount(Element):
         """Static stiffness ``k_r + A_r^2 / (C_1 + C_2)`` in N/m."""
         return self.k_r + self.A_r**2 / (self.C_1 + self.C_2)
 
+    def _zero_frequency_damping(self):
+        # dK/ds at s = 0 of the closed form: b_r + A_r^2 C_2^2 Z(0) / (C_1 + C_2)^2 with Z(0) the flow
+        # resistance (track, in parallel with the decoupler's); in closed form, so the static rates of a
+        # hydraulic mount need no state space (and no python-control import).
+        Z0 = self.R_i
+        if self.free_decoupler:
+            Z0 = self.R_i * self.R_d / (self.R_i + self.R_d) if self.R_i + self.R_d > 0 else 0.0
+        return float(self.b_r + self.A_r**2 * self.C_2**2 * Z0 / (self.C_1 + self.C_2) ** 2)
+
     @property
     def high_frequency_stiffness(self):
         """Storage stiffness with the fluid paths blocked, ``k_r + A_r^2 / C_1`` (N/m).

@@ -55,7 +55,16 @@ def plot_passive_forces(system, f_hz, H_direct, H_ss, torque_nm, ax=None):
     return fig
 
 
-def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=None):
+#: Line styles of the controllers, so that lines which lie on one another stay visible.
+_STYLES = [dict(ls="-", lw=2.4, alpha=0.75), dict(ls="--", lw=1.6), dict(ls=":", lw=2.0),
+           dict(ls="-.", lw=1.4), dict(ls=(0, (1, 3)), lw=2.0)]
+
+
+def _style(k):
+    return dict(color=f"C{k % 10}", **_STYLES[k % len(_STYLES)])
+
+
+def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=None, labels=None):
     """Sum of squared transmitted forces: passive, sinusoidal optimum and each controller (dB re 1 N^2).
 
     Parameters
@@ -70,6 +79,8 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
     torque_nm : float
         Torque amplitude (N m).
     ax : Axes, optional
+    labels : list of str, optional
+        Legend entry of each design (default ``name (objective, method)``).
 
     Returns
     -------
@@ -82,8 +93,8 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
         ax.plot(fb, 10 * np.log10(sin.cost_active), "C3--", lw=1.6, label="sinusoidal optimum")
     for k, (d, ev) in enumerate(zip(designs, evaluations)):
         H = ev.closed_loop[:, 0, :]
-        ax.plot(fb, 10 * np.log10(np.sum(np.abs(H) ** 2, axis=0)), color=f"C{k}", lw=1.2,
-                label=f"{d.name} ({d.objective}, {d.method})")
+        ax.plot(fb, 10 * np.log10(np.sum(np.abs(H) ** 2, axis=0)), **_style(k),
+                label=labels[k] if labels else f"{d.name} ({d.objective}, {d.method})")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(f"sum of |F_T|^2 over all mounts\n(dB re 1 N^2), T = {torque_nm:g} N m")
     ax.grid(True, alpha=0.3)
@@ -92,7 +103,7 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
     return fig
 
 
-def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None):
+def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None, labels=None):
     """Actuator stroke (mm) of the sinusoidal optimum and of each controller.
 
     Parameters are those of :func:`plot_active_forces` (without the torque).
@@ -109,7 +120,7 @@ def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None):
     for k, (d, ev) in enumerate(zip(designs, evaluations)):
         U = ev.actuator[:, 0, :]
         for j, u in enumerate(ev.controls):
-            ax.plot(fb, np.abs(U[j]) * 1e3, color=f"C{k}", label=f"{u}: {d.name}")
+            ax.plot(fb, np.abs(U[j]) * 1e3, **_style(k), label=f"{u}: {labels[k] if labels else d.name}")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("actuator stroke (mm)")
     ax.set_yscale("log")
