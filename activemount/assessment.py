@@ -264,14 +264,19 @@ class RequirementCheck:
     key: str
     """The quantity's key (``frequency[z]``)."""
     unit: str
+    """The quantity's unit (``Hz``, ``%``, ``deg``, ``mm``, ...)."""
     lower: float | None
+    """Lower bound (the quantity's unit), ``None`` when there is none."""
     upper: float | None
+    """Upper bound (the quantity's unit), ``None`` when there is none."""
     value_static: float | None
     """Value with static rates (real modes), the quantity's unit."""
     value_complex: float | None
     """Value from the complex modes (frequency-dependent elements, damping), the quantity's unit."""
     pass_static: bool | None
+    """Whether :attr:`value_static` meets the requirement (``None`` without a value)."""
     pass_complex: bool | None
+    """Whether :attr:`value_complex` meets the requirement (``None`` without a value)."""
 
 
 @dataclass
@@ -279,7 +284,9 @@ class RequirementChecks(Result):
     """Requirements of a system, each checked on the real and on the complex modes."""
 
     checks: list
+    """The :class:`RequirementCheck` of each requirement, in the order given."""
     source: str
+    """Where the requirements came from (a file)."""
     torque_nm: float
     """Static torque of the static-deflection requirement, N m."""
 
@@ -338,10 +345,14 @@ class Note:
     """A short explanation of something a figure or table shows, with its numbers."""
 
     topic: str
+    """What the note explains (``"frequency shift"``, ``"negative kinetic energy"``)."""
     text: str
+    """The explanation, with the numbers."""
     values: dict = field(default_factory=dict)
+    """The numbers of the note by name (SI units, frequencies in Hz, percentages)."""
 
     def to_dict(self):
+        """``topic``, ``text`` and ``values`` as JSON data."""
         return json_safe(dict(topic=self.topic, text=self.text, values=self.values))
 
 
@@ -354,6 +365,14 @@ def frequency_shift_notes(system, real, complex_, threshold=0.10):
     frequency: when they land on it, the shift is the elements' frequency
     dependence (a hydraulic mount stiffens above its track resonance), and
     the note names the element whose stiffness changes most.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    real, complex_ : ModeResult
+        Real modes (static rates) and complex modes of ``system``.
+    threshold : float
+        Relative frequency difference above which a mode gets a note.
 
     Returns
     -------

@@ -14,7 +14,8 @@ import warnings
 
 from .errors import ActiveMountDeprecationWarning, ParameterError
 
-__all__ = ["warn_renamed", "take_renamed", "renamed_keywords", "renamed_fields", "deprecated_alias"]
+__all__ = ["warn_renamed", "take_renamed", "renamed_keywords", "renamed_fields", "deprecated_alias",
+           "RenamedKeyDict"]
 
 
 def warn_renamed(old, new, where, what="keyword", stacklevel=3):
@@ -80,6 +81,19 @@ def take_renamed(kwargs, renames, where, what="keyword", stacklevel=4, error=Par
 def renamed_keywords(**renames):
     """Decorator: a function keeps accepting the old keyword names ``old=new``, with a warning.
 
+    Parameters
+    ----------
+    **renames : str
+        Old keyword name -> new keyword name.
+
+    Returns
+    -------
+    callable
+        A decorator; the function it returns takes the same arguments as the
+        decorated one, replaces each old keyword by its new name (warning once
+        per old name) and raises :class:`~activemount.errors.ParameterError`
+        when an old name and its new name are both given.
+
     Examples
     --------
     >>> @renamed_keywords(axes="ax")
@@ -105,7 +119,22 @@ def renamed_keywords(**renames):
 
 
 def deprecated_alias(old, new, where):
-    """A read-only property ``old`` that returns attribute ``new`` with a :class:`DeprecationWarning`."""
+    """A read-only property ``old`` that returns attribute ``new`` with a :class:`DeprecationWarning`.
+
+    Parameters
+    ----------
+    old : str
+        The deprecated attribute name (named in the warning).
+    new : str
+        The attribute the property reads.
+    where : str
+        The class the attribute belongs to, named in the warning.
+
+    Returns
+    -------
+    property
+        To be set on the class under the name ``old``.
+    """
 
     def get(self):
         warn_renamed(old, new, where, "attribute")
@@ -120,6 +149,16 @@ def renamed_fields(**renames):
     The constructor accepts the old keywords (with a warning), the old names
     read as deprecated attributes, and ``cls._renamed_fields`` holds the map
     for :meth:`replace` and file readers.
+
+    Parameters
+    ----------
+    **renames : str
+        Old field name -> new field name.
+
+    Returns
+    -------
+    callable
+        The class decorator; it modifies the class in place and returns it.
     """
 
     def decorate(cls):
@@ -137,3 +176,42 @@ def renamed_fields(**renames):
         return cls
 
     return decorate
+
+
+class RenamedKeyDict(dict):
+    """A result dict whose renamed keys still read, with a :class:`DeprecationWarning`.
+
+    It is a plain :class:`dict` for everything else (JSON, pandas, equality):
+    only ``d[old]`` of a missing former key falls back to the new key and
+    warns.  ``old in d`` and ``d.get(old)`` see the new keys only.
+
+    Parameters
+    ----------
+    data : dict or iterable of pairs
+        The entries, under their current keys.
+    renames : dict
+        Former key -> current key.
+    where : str
+        The function that made the dict, named in the warning.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> d = RenamedKeyDict({"new": 1.0}, {"old": "new"}, "f")
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     d["old"], str(w[0].message)
+    (1.0, "f: key 'old' is deprecated; use 'new'")
+    """
+
+    def __init__(self, data, renames, where):
+        super().__init__(data)
+        self._renames = dict(renames)
+        self._where = where
+
+    def __missing__(self, key):
+        new = self._renames.get(key)
+        if new is None or new not in self:
+            raise KeyError(key)
+        warn_renamed(key, new, self._where, "key", stacklevel=3)
+        return self[new]

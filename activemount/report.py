@@ -25,13 +25,36 @@ def _mark(ok):
 
 def _mode_table(d):
     names = d["dof_names"]
+    assigned = any("assignment_margin" in m for m in d["modes"])
     head = ["mode", "f (Hz)", "zeta", "dominant DOF", "decoupling (%)", "KE about TRA (%)"] + list(names)
+    if assigned:
+        head += ["MAC to real mode", "margin"]
     rows = []
     for i, m in enumerate(d["modes"]):
         rows.append([str(i + 1), f"{m['natural_frequency_hz']:.3f}", f"{m['damping_ratio']:.4f}", m["dominant_dof"],
                      f"{m['decoupling_percent']:.1f}", f"{m['tra_kinetic_energy_percent']:.1f}"]
                     + [f"{m['kinetic_energy_percent'][n]:.1f}" for n in names])
+        if assigned:
+            rows[-1] += [_f(m.get("assignment_mac"), ".3f"), _f(m.get("assignment_margin"), ".3f")]
     return head, rows
+
+
+def _assignment_note(d):
+    """What the MAC columns mean, and any near-tie, from the complex modes' data."""
+    margins = [(i + 1, m["assignment_margin"]) for i, m in enumerate(d["modes"])
+               if m.get("assignment_margin") is not None]
+    if not margins:
+        return None
+    threshold = d.get("assignment_margin_threshold", 0.1)
+    small = [f"mode {k} ({v:.3f})" for k, v in margins if v < threshold]
+    worst = min(margins, key=lambda kv: kv[1])
+    text = ("Mode assignment: each complex mode is the plant eigenvector that best matches a real mode (mass-weighted "
+            "MAC, one-to-one); the margin is its MAC less the best other candidate's. ")
+    if small:
+        return text + (f"NEAR-TIE below {threshold:g}: {', '.join(small)}; the pairing of these modes with their real "
+                       "modes (and their dominant DOF) is uncertain.")
+    return text + (f"Smallest margin {worst[1]:.3f} (mode {worst[0]}), above the {threshold:g} below which a "
+                   "pairing is reported as a near-tie.")
 
 
 def _vec(v, fmt=".3g"):
@@ -128,6 +151,9 @@ def _modes(S, res, files):
                    "time-averaged kinetic energy of each mode, percent per DOF."))
     cx = res["modes"]["complex"]
     S.append(("table", _mode_table(cx)))
+    note = _assignment_note(cx)
+    if note:
+        S.append(("p", note))
     if cx["internal_modes"]:
         S.append(("p", "Mount internal (fluid/actuator) modes: " + ", ".join(
             f"{m['natural_frequency_hz']:.2f} Hz (zeta {m['damping_ratio']:.3f})" for m in cx["internal_modes"]) + "."))
@@ -172,15 +198,22 @@ def _active(S, res, files):
     if sin is None:
         S.append(("p", "The system has no active mount."))
         return
+    limits = sin["stroke_limit_m"]
+    unlimited = [u for u, v in limits.items() if v is None]
+    if unlimited:
+        what = (f": the actuator model of {', '.join(unlimited)} sets no stroke limit, so this optimum is not "
+                "restricted to a stroke an actuator can deliver; compare the controllers' strokes below.")
+    else:
+        what = " (stroke limits " + ", ".join(f"{u} {1e3 * v:.3g} mm" for u, v in limits.items()) + ")."
     S.append(("p", f"Sinusoidal optimum (constant X_A, phi_A at each frequency, complex least squares on the "
                    f"sum of squared transmitted-force amplitudes): {sin['reduction_db_band']:.1f} dB less force "
-                   f"energy over the band, largest stroke {sin['max_stroke_mm']:.3g} mm."))
+                   f"energy over the band, largest stroke {sin['max_stroke_mm']:.3g} mm" + what))
     des = res["designs"]
     how = {"files": "the design files given", "shipped": "the default rule", "generic": "the default rule",
            "none": "none"}[des["source"]]
     S.append(("p", f"Controllers ({how}). Default rule: {des['rule']}"))
-    for note in des["notes"]:
-        S.append(("p", f"- {note}."))
+    if des["notes"]:
+        S.append(("list", [f"{note}." for note in des["notes"]]))
     ctrl = res["controllers"]
     for c in ctrl:
         if c["same_as"]:
@@ -214,7 +247,21 @@ def _active(S, res, files):
 
 
 def build_sections(res, files):
-    """The report's content as ``(kind, payload)`` items, from the ``results.json`` data ``res``."""
+    """The report's content as ``(kind, payload)`` items, from the ``results.json`` data ``res``.
+
+    Parameters
+    ----------
+    res : dict
+        The study's results (the content of ``results.json``).
+    files : sequence of str
+        Names of the files of the study folder (figures are shown when listed).
+
+    Returns
+    -------
+    list of (str, object)
+        ``("h1" | "h2" | "p", text)``, ``("list", items)``, ``("table", (head, rows))`` or
+        ``("img", (file, caption))``.
+    """
     S = []
     sysd = res["system"]
     st = res["settings"]
@@ -246,6 +293,8 @@ def _md(sections):
             out.append(f"## {p}\n")
         elif kind == "p":
             out.append(f"{p}\n")
+        elif kind == "list":
+            out += [f"- {item}" for item in p] + [""]
         elif kind == "table":
             head, rows = p
             out.append("| " + " | ".join(head) + " |")
@@ -286,6 +335,8 @@ def _html(sections, folder):
             parts = text.split("`")
             text = "".join(f"<code>{t}</code>" if i % 2 else t for i, t in enumerate(parts))
             out.append(f"<p>{text}</p>")
+        elif kind == "list":
+            out.append("<ul>" + "".join(f"<li>{html.escape(item)}</li>" for item in p) + "</ul>")
         elif kind == "table":
             head, rows = p
             cells = "".join(f"<th>{html.escape(h)}</th>" for h in head)
@@ -302,7 +353,15 @@ def _html(sections, folder):
 
 
 def write_reports(res, folder):
-    """Write ``report.md`` and the self-contained ``report.html`` into ``folder`` (which holds the plots)."""
+    """Write ``report.md`` and the self-contained ``report.html`` into ``folder``.
+
+    Parameters
+    ----------
+    res : dict
+        The study's results (``results.json`` data), ``files`` included.
+    folder : str or Path
+        The folder that holds the plots; the reports are written beside them.
+    """
     sections = build_sections(res, res["files"])
     Path(folder, "report.md").write_text(_md(sections))
     Path(folder, "report.html").write_text(_html(sections, folder))

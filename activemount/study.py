@@ -72,7 +72,17 @@ class StudyOutputError(ActiveMountError, OSError):
 
 
 class Progress:
-    """A one-line progress bar on stderr, shown only on a terminal (never in CI or when quiet)."""
+    """A one-line progress bar on stderr, shown only on a terminal (never in CI or when quiet).
+
+    Parameters
+    ----------
+    steps : sequence of str
+        The steps' labels (their number sets the bar).
+    enabled : bool, optional
+        Show the bar; default: when ``stream`` is a terminal and ``CI`` is not set.
+    stream : file, optional
+        Default ``sys.stderr``.
+    """
 
     def __init__(self, steps, enabled=None, stream=None):
         self.steps = list(steps)
@@ -160,6 +170,12 @@ def design_problems(design, system):
     "system"``) and every signal it names is a signal of ``system``'s plant:
     ``w`` and ``u`` inputs, ``y`` outputs, ``z`` outputs or ``u:<input>``.
 
+    Parameters
+    ----------
+    design : Design
+        A parsed design file (:func:`activemount.io.design.load_design`).
+    system : MountingSystem
+
     Returns
     -------
     list of str
@@ -224,6 +240,18 @@ def default_design_specs(system, band_hz):
     measurements: the transmitted force along each active axis with 1 N of
     sensor noise.  ``band_hz`` does not enter the weights (the designs are
     evaluated over it by :func:`run_study`).
+
+    Parameters
+    ----------
+    system : MountingSystem
+        With at least one active mount.
+    band_hz : (float, float)
+        The study's band (Hz).
+
+    Returns
+    -------
+    list of (str, str, dict)
+        ``(name, objective, keyword arguments of generalized_plant)`` per design.
     """
     from .active_input import force_outputs
     from .io.design import weight_from_spec
@@ -615,10 +643,11 @@ def _decoupling_section(cplx, dec, band):
         response_tra_share_percent_min_in_band=float(np.min(dec.tra_share[inband])), response=dec.to_dict()))
 
 
-def _sinusoidal_section(sin):
+def _sinusoidal_section(system, sin):
     if sin is None:
         return None
     d = json_safe(sin.to_dict())
+    d["stroke_limit_m"] = {u: system.elements[e].stroke_limit_m for u, e in system.active_inputs}
     d.update(reduction_db_band=float(10 * np.log10(sin.cost_passive.sum() / sin.cost_active.sum())),
              max_stroke_mm=float(sin.X_A.max() * 1e3), cost_passive_n2=json_safe(sin.cost_passive),
              cost_active_n2=json_safe(sin.cost_active))
@@ -694,7 +723,7 @@ def _compute(plan, prog):
     prog.step("sinusoidal optimum")
     fb = np.linspace(band[0], band[1], 181)
     sin = optimal_sinusoidal_input(s, fb, torque_nm=T0) if s.active_inputs else None
-    res["sinusoidal_optimum"] = _sinusoidal_section(sin)
+    res["sinusoidal_optimum"] = _sinusoidal_section(s, sin)
 
     prog.step("controller designs")
     designs = _synthesise(plan.designs, s, band) if plan.designs.source != "none" else []

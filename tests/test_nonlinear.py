@@ -13,7 +13,7 @@ from activemount.errors import ParameterError
 from activemount.io import realistic_profile
 from activemount.mounts import (
     MOUNT_D,
-    MOUNT_D_FREE,
+    MOUNT_D_FREE_PUBLISHED,
     MOUNT_D_NONLINEAR,
     P_ATM,
     ConstantCompliance,
@@ -36,8 +36,9 @@ def maxrel(a, b):
 
 
 # ------------------------------------------------------------------ C_1(p_1): unit decision
-def test_vacuum_polynomial_in_kpa_is_the_seed_formula():
-    # seed Table 1(b): C_1 = -7e-45 p_1^17 + 2.5e-11 below p_a, evaluated here with p_1 in kPa
+def test_vacuum_polynomial_in_kpa_is_the_published_formula():
+    # [Review] Table 1(b) (the hydraulic-mount review, docs/references.md): C_1 = -7e-45 p_1^17 + 2.5e-11
+    # below p_a, evaluated here with p_1 in kPa
     law = TOP.replace(gas_content=0.0)
     for p_kpa in (-10.0, -60.0, -93.0, -100.0):
         assert law.compliance(p_kpa * 1e3) == pytest.approx(-7e-45 * p_kpa**17 + 2.5e-11, rel=1e-12)
@@ -82,11 +83,11 @@ def test_stiffening_stage_is_continuous_and_reaches_c1s():
     assert np.all(np.diff(c) <= 0) and np.max(np.abs(np.diff(c))) < 0.02 * TOP.C_10
 
 
-def test_bottom_compliance_reaches_seed_fig5_ratio_at_full_load():
+def test_bottom_compliance_reaches_the_published_fig5_ratio_at_full_load():
     b = MOUNT_D_NONLINEAR.bottom
     assert b.compliance(0.0) == b.C_20 == 2.4e-9
     assert b.compliance(-2e-3) == b.C_20  # extension does not stiffen
-    assert b.compliance(3.7e-3) == pytest.approx(2.4e-9 / 1.8, rel=1e-12)  # seed Fig. 5: C_2e = C_20 / 1.8
+    assert b.compliance(3.7e-3) == pytest.approx(2.4e-9 / 1.8, rel=1e-12)  # [Review] Fig. 5: C_2e = C_20 / 1.8
 
 
 def test_track_law_from_geometry():
@@ -99,8 +100,8 @@ def test_track_law_from_geometry():
 
 
 # ------------------------------------------------------------------ operating point
-def test_static_load_gives_seed_mean_displacement():
-    # seed: x_m = -3.7 mm at F_m = -1200 N (its sign); the package's sign flips both
+def test_static_load_gives_the_published_mean_displacement():
+    # [Review] Table 1(b): x_m = -3.7 mm at F_m = -1200 N (its sign); the package's sign flips both
     x = MOUNT_D_NONLINEAR.mean_displacement_for_load(1200.0)
     assert x == pytest.approx(3.7e-3, rel=0.02)
     p = MOUNT_D_NONLINEAR.equilibrium_pressure(x)
@@ -113,12 +114,13 @@ def test_linearized_parameters_are_mount_d():
     for name in ("k_r", "b_r", "A_r", "C_1", "C_2", "I_i", "R_i"):
         assert getattr(ql, name) == pytest.approx(getattr(MOUNT_D, name), rel=1e-14)
     qf = MOUNT_D_NONLINEAR.quasi_linear()
-    assert qf.I_d == pytest.approx(MOUNT_D_FREE.I_d) and qf.R_d == pytest.approx(MOUNT_D_FREE.R_d)
+    assert qf.I_d == pytest.approx(MOUNT_D_FREE_PUBLISHED.I_d) and qf.R_d == pytest.approx(MOUNT_D_FREE_PUBLISHED.R_d)
 
 
 # ------------------------------------------------------------------ linear limit: three methods agree
 @pytest.mark.timeout(120)
-@pytest.mark.parametrize("nl, lin", [(FIXED, MOUNT_D), (MOUNT_D_NONLINEAR, MOUNT_D_FREE)], ids=["fixed", "free"])
+@pytest.mark.parametrize("nl, lin", [(FIXED, MOUNT_D), (MOUNT_D_NONLINEAR, MOUNT_D_FREE_PUBLISHED)],
+                         ids=["fixed", "free"])
 def test_all_nonlinearities_off_equals_ltv_one_stage_and_statespace(nl, lin):
     exc = step_excitation(0.5, 2.0, 0.02)
     dt, t_end = 2e-5, 0.25
@@ -203,7 +205,7 @@ def test_c2_of_xm_builds_up_mean_pressure_that_constant_c20_misses():
     p_var, p_const = np.mean(varying.signal("p_2")[late]), np.mean(constant.signal("p_2")[late])
     # static balance, independent of the integration: mean p_2 = A_r x / (C_1 + C_2)
     assert p_const == pytest.approx(FIXED.A_r * x_bar / (2.5e-11 + 2.4e-9), rel=0.03)
-    assert p_var / p_const > 1.4  # the seed's "mean pressure build-up" (C_2e = C_20/1.8 at full load)
+    assert p_var / p_const > 1.4  # the mean pressure build-up of [Review] Fig. 5 (C_2e = C_20/1.8 at full load)
     assert x_bar > 2.5e-3
 
 
@@ -292,7 +294,8 @@ def test_jacobian_in_full_contact_has_the_contact_spring_and_mode():
     assert J[4, 3] == 0.0
 
 
-@pytest.mark.parametrize("nl, lin", [(FIXED, MOUNT_D), (MOUNT_D_NONLINEAR, MOUNT_D_FREE)], ids=["fixed", "free"])
+@pytest.mark.parametrize("nl, lin", [(FIXED, MOUNT_D), (MOUNT_D_NONLINEAR, MOUNT_D_FREE_PUBLISHED)],
+                         ids=["fixed", "free"])
 def test_jacobian_of_linearized_model_has_the_linear_poles(nl, lin):
     # all laws off: the Jacobian's eigenvalues are the poles of the linear state space, plus
     # -1/tau_m (mean filter), 0 (the conserved volume V_1 + V_2 - A_r x) and, with the plate,

@@ -484,3 +484,12 @@ def test_a_killed_study_leaves_the_previous_result_or_nothing(tmp_path):
     assert p.wait(timeout=60) == 128 + signal.SIGTERM
     assert _manifest_holds(out)["run_id"] == before["run_id"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "no temporary folder or lock left"
+
+
+def test_mode_assignment_margin_is_reported(default_study):
+    # the complex modes' pairing with the real modes: its MAC and margin per mode, in results.json and the report
+    cx = default_study.results["modes"]["complex"]
+    ref = am.load_system(DEFAULT).modes()
+    np.testing.assert_allclose([m["assignment_margin"] for m in cx["modes"]], ref.assignment_margin, rtol=1e-12)
+    md = (default_study.out_dir / "report.md").read_text()
+    assert "| MAC to real mode | margin |" in md and "Smallest margin" in md

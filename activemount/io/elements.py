@@ -12,12 +12,22 @@ registered under its name; :func:`register_model` adds more.  Built-in models:
     damping_n_s_per_m``) or the arrays ``frequency_hz``, ``stiffness``,
     ``damping``.
 ``hydraulic``
-    ``preset`` and/or the :class:`~activemount.mounts.HydraulicMount` fields.
+    ``preset`` and/or the :class:`~activemount.mounts.HydraulicMount` fields;
+    optional ``load_sensor = true`` (or ``{A_r, k_r, b_r}``, the estimator's
+    values): a load-sensed mount whose force estimate is the plant output
+    ``<mount>_F<axis>_est`` (:mod:`activemount.mounts.load_sensing`).
 ``active-hydraulic``, ``active-piezo``
     ``preset`` and/or the fields of the active mount, ``actuator = {...}``.
 ``quasilinear``
     ``data`` (stiffness CSV), ``amplitude_mm``, ``regime``, ``A_r``: the
     quasi-linear model estimated from the file, taken at one amplitude.
+``measured``
+    ``data`` (stiffness CSV), ``amplitude_mm`` (needed when the file holds
+    several amplitudes), optional ``order``, ``tol``, ``passive`` (default
+    true), ``f_min_hz``, ``f_max_hz``: the measured spectrum at that amplitude
+    as a stable, passive, minimal rational element
+    (:func:`activemount.mounts.rational.fit_rational`), so a measured mount
+    enters ``plant()``, ``modes()`` and the synthesis.
 """
 
 from __future__ import annotations
@@ -26,8 +36,10 @@ import dataclasses
 import functools
 from pathlib import Path
 
+import numpy as np
+
 from ..deprecation import take_renamed
-from ..errors import ParameterError, SystemFileError
+from ..errors import ParameterError, SolverError, SystemFileError
 from ..mounts.active import Actuator, HydraulicActiveMount, PiezoActiveMount
 from ..mounts.elements import TabulatedElement, VoigtElement
 from ..mounts.hydraulic import HydraulicMount
@@ -35,8 +47,15 @@ from ..mounts.presets import get_preset
 from ..validation import check
 from .files import read_csv, read_toml, resolve_relative
 
-__all__ = ["MODELS", "register_model", "element_from_spec", "take_keys", "load_element", "read_rate_table",
-           "RATE_TABLE_COLUMNS"]
+__all__ = [
+    "MODELS",
+    "RATE_TABLE_COLUMNS",
+    "element_from_spec",
+    "load_element",
+    "read_rate_table",
+    "register_model",
+    "take_keys",
+]
 
 #: Registered element models: name -> factory(params, where, base_dir).
 MODELS = {}
@@ -72,6 +91,17 @@ def register_model(name, factory):
 
 def take_keys(params, where, *, required=(), optional=()):
     """Check a parameter table's keys: all required present, none unknown.
+
+    Parameters
+    ----------
+    params : dict
+        The table as read from the file.
+    where : str
+        File and key for messages.
+    required : sequence of str
+        Keys that must be present.
+    optional : sequence of str
+        Keys that may be present as well.
 
     Returns
     -------
@@ -144,10 +174,23 @@ def load_element(path):
         preset = "mount_D"         # or every parameter explicitly
         R_i = 6.0e7                # N s/m^5, overrides the preset
 
+    Parameters
+    ----------
+    path : str or Path
+        The parameter file (TOML); file names in it (rate tables) are relative
+        to its folder.
+
     Returns
     -------
     name : str
+        Key ``name``, default the file stem.
     element : Element
+        The element built by :func:`element_from_spec`.
+
+    Raises
+    ------
+    SystemFileError
+        Naming the file and the offending key or value.
     """
     path = Path(path)
     spec = read_toml(path, what="parameter file")
@@ -166,9 +209,22 @@ def _voigt(params, where, base_dir):
 def read_rate_table(path):
     """Frequency (Hz), stiffness (N/m) and damping (N s/m) columns of a rate-table CSV.
 
+    Parameters
+    ----------
+    path : str or Path
+        CSV file with the columns ``frequency_hz, stiffness_n_per_m,
+        damping_n_s_per_m`` (:data:`RATE_TABLE_COLUMNS`), at least two rows.
+
     Returns
     -------
     f_hz, k, c : ndarray
+        The three columns, shape ``(n,)`` each: frequency (Hz), stiffness
+        (N/m) and viscous damping (N s/m).
+
+    Raises
+    ------
+    DataFileError
+        Naming the file, row and column of a missing or bad value.
     """
     table = read_csv(path, RATE_TABLE_COLUMNS, min_rows=2, what="rate table")
     return tuple(table[c] for c in RATE_TABLE_COLUMNS)
@@ -198,14 +254,34 @@ def _required_fields(cls):
             if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
 
 
+def _load_sensor(mount, value, where):
+    """A :class:`LoadSensedMount` from ``load_sensor = true`` (nominal) or ``{A_r, k_r, b_r}`` (the estimator's)."""
+    from ..mounts.load_sensing import LoadSensedMount, LoadSensor
+
+    if value is True:
+        return LoadSensedMount(mount)
+    if value is False:
+        return mount
+    if not isinstance(value, dict):
+        raise SystemFileError(f"{where}: must be true, false or a table with keys A_r, k_r, b_r, got {value!r}")
+    take_keys(value, where, optional=("A_r", "k_r", "b_r"))
+    nominal = LoadSensor.nominal(mount)
+    sensor = LoadSensor(**{k: value.get(k, getattr(nominal, k)) for k in ("A_r", "k_r", "b_r")})
+    return LoadSensedMount(mount, sensor)
+
+
 def _hydraulic(params, where, base_dir):
     fields = _field_names(HydraulicMount)
+    params = dict(params)
+    sensor = params.pop("load_sensor", None)
     if "preset" in params:
         take_keys(params, where, required=("preset",), optional=fields)
         base = get_preset(params.pop("preset"), kind=HydraulicMount, where=where)
-        return base.replace(**params) if params else base
-    take_keys(params, where, required=_required_fields(HydraulicMount), optional=fields)
-    return HydraulicMount(**params)
+        mount = base.replace(**params) if params else base
+    else:
+        take_keys(params, where, required=_required_fields(HydraulicMount), optional=fields)
+        mount = HydraulicMount(**params)
+    return mount if sensor is None else _load_sensor(mount, sensor, f"{where}.load_sensor")
 
 
 _ACTUATOR_KEYS = tuple(_field_names(Actuator))
@@ -270,9 +346,60 @@ def _quasilinear(params, where, base_dir):
     return mount.at(X)
 
 
+@functools.lru_cache(maxsize=32)
+def _cached_rational(path, mtime_ns, size, amplitude_mm, order, tol, passive, band):
+    # The fit is the slow part; a file changed on disk (mtime, size) is fitted again.
+    from ..mounts.rational import fit_rational
+    from .stiffness import read_stiffness_data
+
+    data = read_stiffness_data(path, min_points=1)
+    amps = data.amplitudes_mm
+    if amplitude_mm is None:
+        if amps.size != 1:
+            raise ParameterError(f"{path}: holds amplitudes {', '.join(f'{a:g}' for a in amps)} mm; "
+                                 "choose one with the key 'amplitude_mm'")
+        amplitude_mm = float(amps[0])
+    f, K = data.select(*band).at(amplitude_mm)
+    return fit_rational(f, K, order=order, tol=tol, passive=passive,
+                        where=f"{path} at {amplitude_mm:g} mm, {band[0]:g}-{band[1]:g} Hz")
+
+
+def _measured(params, where, base_dir):
+    """``{model = "measured", data = "file.csv"[, amplitude_mm, order, tol, passive, f_min_hz, f_max_hz]}``."""
+    from ..mounts.rational import DEFAULT_TOLERANCE
+
+    take_keys(params, where, required=("data",),
+              optional=("amplitude_mm", "order", "tol", "passive", "f_min_hz", "f_max_hz"))
+    if not isinstance(params["data"], str):
+        raise SystemFileError(f"{where}: key 'data' must be a file name (text), got {params['data']!r}")
+    path = resolve_relative(base_dir, params["data"])
+    X = check("amplitude_mm", params.get("amplitude_mm"), shape=(), positive=True, allow_none=True, where=where)
+    order = params.get("order")
+    if order is not None:
+        order = int(check("order", order, shape=(), integer=True, lower=1, where=where))
+    tol = check("tol", params.get("tol", DEFAULT_TOLERANCE), shape=(), positive=True, where=where)
+    passive = params.get("passive", True)
+    if not isinstance(passive, bool):
+        raise SystemFileError(f"{where}: key 'passive' must be true or false, got {passive!r}")
+    lo = check("f_min_hz", params.get("f_min_hz", 0.0), shape=(), nonnegative=True, where=where)
+    hi = check("f_max_hz", params.get("f_max_hz", np.inf), shape=(), positive=True, finite=False, where=where)
+    if not hi > lo:
+        raise SystemFileError(f"{where}: keys 'f_min_hz' = {lo:g} and 'f_max_hz' = {hi:g} violate the rule: "
+                              "f_min_hz < f_max_hz")
+    try:
+        st = path.stat()
+    except OSError:
+        raise SystemFileError(f"{where}: key 'data' = '{path}': no such file") from None
+    try:
+        return _cached_rational(str(path.resolve()), st.st_mtime_ns, st.st_size, X, order, tol, passive, (lo, hi))
+    except (ParameterError, SolverError) as exc:
+        raise SystemFileError(f"{where}: key 'data': {exc}") from None
+
+
 register_model("voigt", _voigt)
 register_model("tabulated", _tabulated)
 register_model("hydraulic", _hydraulic)
 register_model("active-hydraulic", _active_factory(HydraulicActiveMount))
 register_model("active-piezo", _active_factory(PiezoActiveMount))
 register_model("quasilinear", _quasilinear)
+register_model("measured", _measured)

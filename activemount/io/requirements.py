@@ -62,6 +62,13 @@ class Requirements:
 def requirements_from_dict(data, source="<dict>"):
     """The requirements in a parsed file (the keys :data:`REQUIREMENT_KEYS` of ``data``).
 
+    Parameters
+    ----------
+    data : dict
+        The parsed file (a requirements file or a system file).
+    source : str
+        The file, for messages.
+
     Returns
     -------
     Requirements or None
@@ -86,6 +93,10 @@ def requirements_from_dict(data, source="<dict>"):
 
 def load_requirements(path):
     """Read a requirements file (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or Path
 
     Returns
     -------

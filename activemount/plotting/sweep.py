@@ -10,7 +10,19 @@ __all__ = ["plot_pareto", "plot_layout_result", "plot_sweep_histograms"]
 
 
 def plot_pareto(front, ax=None):
-    """Pareto front of two objectives (their own units), feasible points filled."""
+    """Pareto front of two objectives (their own units), feasible points filled.
+
+    Parameters
+    ----------
+    front : ParetoFront
+        ``values`` of shape ``(n_points, 2)`` and the two objectives.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in; a new figure when ``None``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = figure_axes(ax, figsize=(6.0, 4.4))
     V = np.asarray(front.values)
     order = np.argsort(V[:, 0])
@@ -63,8 +75,18 @@ def plot_layout_result(result, ax=None):
     Left: one row per objective and constraint in the quantity's own unit,
     the allowed range shaded (a one-sided requirement up to the axis edge),
     the initial and the optimum value.  Right: each variable's initial and
-    optimum value within its bounds.  ``ax`` (one Axes) is used for the
-    quantities only.
+    optimum value within its bounds.
+
+    Parameters
+    ----------
+    result : LayoutResult
+        From :func:`~activemount.sweep.optimize.optimize_layout`.
+    ax : matplotlib.axes.Axes, optional
+        Axes for the quantities (one Axes; the variables are then not drawn); a new figure when ``None``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     if result.pareto is not None:
         return plot_pareto(result.pareto, ax=ax)
@@ -116,7 +138,28 @@ def plot_layout_result(result, ax=None):
 
 
 def plot_sweep_histograms(result, keys=None, bins=40):
-    """Histogram of each quantity of a :class:`~activemount.sweep.SweepResult`, with requirements and nominal."""
+    """Histogram of each quantity of a :class:`~activemount.sweep.SweepResult`, with requirements and nominal.
+
+    Parameters
+    ----------
+    result : SweepResult
+        A sweep run with kept samples.
+    keys : sequence of str, optional
+        Quantity keys to show (default all).
+    bins : int
+        Histogram bins.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per quantity, titled with the probability of meeting its
+        requirement when it has one.
+
+    Raises
+    ------
+    ValueError
+        When the sweep kept no samples (``keep_samples=False``).
+    """
     if result.samples is None:
         raise ValueError("plot_sweep_histograms: the sweep kept no samples (keep_samples=False)")
     keys = list(keys) if keys is not None else result.keys

@@ -181,7 +181,18 @@ def tra_direction(inertia, crank_axis):
 
 
 def principal_moments(inertia):
-    """Principal moments of inertia, ascending (kg m^2), of (..., 3, 3) tensors."""
+    """Principal moments of inertia, ascending (kg m^2), of (..., 3, 3) tensors.
+
+    Parameters
+    ----------
+    inertia : array_like (..., 3, 3)
+        Inertia tensors, kg m^2 (symmetrised before the eigenvalues are taken).
+
+    Returns
+    -------
+    ndarray (..., 3)
+        Eigenvalues, ascending, kg m^2.
+    """
     inertia = np.asarray(inertia, float)
     return np.linalg.eigvalsh(0.5 * (inertia + np.swapaxes(inertia, -1, -2)))
 
@@ -209,18 +220,53 @@ class OutputSignal(NamedTuple):
 
 
 def dof_names(mount_names, base_mounts=()):
-    """Generalised coordinates: ``x..rz``, then ``<mount>_b<x|y|z>`` of each compliant base, in mount order."""
+    """Generalised coordinates: ``x..rz``, then ``<mount>_b<x|y|z>`` of each compliant base, in mount order.
+
+    Parameters
+    ----------
+    mount_names : sequence of str
+        Mount names, in the system's order.
+    base_mounts : collection of str
+        Mounts on a compliant base (each adds three base DOFs).
+
+    Returns
+    -------
+    list of str
+        ``["x", "y", "z", "rx", "ry", "rz", ...]`` (m and rad).
+    """
     base = set(base_mounts)
     return list(DOF_NAMES) + [f"{m}_b{c}" for m in mount_names if m in base for c in POINT_NAMES]
 
 
 def element_names(mount_names):
-    """``<mount>_<p|q|r>`` for every element, mount by mount."""
+    """``<mount>_<p|q|r>`` for every element, mount by mount.
+
+    Parameters
+    ----------
+    mount_names : sequence of str
+        Mount names, in the system's order.
+
+    Returns
+    -------
+    list of str
+        Three names per mount (local axes p, q, r).
+    """
     return [f"{m}_{a}" for m in mount_names for a in AXIS_NAMES]
 
 
 def force_output_names(mount_names):
-    """Transmitted-force outputs ``<mount>_F<p|q|r>``, mount by mount."""
+    """Transmitted-force outputs ``<mount>_F<p|q|r>``, mount by mount.
+
+    Parameters
+    ----------
+    mount_names : sequence of str
+        Mount names, in the system's order.
+
+    Returns
+    -------
+    list of str
+        Three names per mount (forces in N along the local axes).
+    """
     return [f"{m}_F{a}" for m in mount_names for a in AXIS_NAMES]
 
 
@@ -230,11 +276,13 @@ def output_signals(mount_names, base_mounts=(), monitors=()):
     Parameters
     ----------
     mount_names : sequence of str
-    base_mounts : sequence of str
-        Mounts on a compliant base (their base DOFs follow ``x..rz``).
+        Mount names, in the system's order.
+    base_mounts : collection of str
+        Mounts on a compliant base (each adds three base DOFs, after ``x..rz``).
     monitors : sequence of (int, sequence of str)
-        Active elements (index ``3 mount + axis``) and the internal signals
-        each reports (e.g. ``("x_A", "p_1")``), see :func:`monitor_name`.
+        Elements with monitored signals (index ``3 mount + axis``: active
+        elements, load-sensed mounts) and the internal signals each reports
+        (e.g. ``("x_A", "p_1")``, ``("F_T_est", "p_1")``), see :func:`monitor_name`.
 
     Returns
     -------
@@ -243,6 +291,8 @@ def output_signals(mount_names, base_mounts=(), monitors=()):
         three element forces ``<m>_F<p|q|r>``, deflections ``<m>_d<p|q|r>``
         and mount-point displacements ``<m>_p<x|y|z>``, then the monitored
         signals of the active elements.
+        Each entry gives the name, the kind (``"dof"``, ``"force"``,
+        ``"deflection"``, ``"point"``, ``"monitor"``) and the indices.
     """
     mount_names = list(mount_names)
     out = [OutputSignal(nm, "dof", i) for i, nm in enumerate(dof_names(mount_names, base_mounts))]
@@ -255,20 +305,58 @@ def output_signals(mount_names, base_mounts=(), monitors=()):
         active_per_mount[e // 3] = active_per_mount.get(e // 3, 0) + 1
     for e, signals in monitors:
         one = active_per_mount[e // 3] == 1
-        out += [OutputSignal(monitor_name(mount_names[e // 3], sig, None if one else AXIS_NAMES[e % 3]),
+        axis = AXIS_NAMES[e % 3]
+        out += [OutputSignal(monitor_name(mount_names[e // 3], sig, axis if sig in AXIS_MONITORS or not one else None),
                              "monitor", e, e // 3, sig) for sig in signals]
     return out
+
+
+#: Monitored signals whose plant name always carries the axis, in the place of the force's:
+#: the load-sensing force estimate ``F_T_est`` of element ``r`` of mount ``engine`` is ``engine_Fr_est``.
+AXIS_MONITORS = {"F_T_est": "F{axis}_est"}
 
 
 def monitor_name(mount, signal, axis=None):
     """Plant output name of an active element's internal signal: ``<mount>_<signal>`` (``engine_x_A``).
 
     With more than one active axis on the mount the axis follows
-    (``engine_x_A_r``), as the command inputs ``<mount>_u<axis>`` do.
+    (``engine_x_A_r``), as the command inputs ``<mount>_u<axis>`` do.  A
+    force estimate is named like the force it estimates, ``<mount>_F<axis>_est``
+    (:data:`AXIS_MONITORS`).
+
+    Parameters
+    ----------
+    mount : str
+        Mount name.
+    signal : str
+        Name of the element block's internal output (``x_A``, ``p_1``, ``F_T_est``, ...).
+    axis : str, optional
+        Local axis (``p``, ``q``, ``r``) when the mount has several active axes.
+
+    Returns
+    -------
+    str
     """
+    if signal in AXIS_MONITORS:
+        return f"{mount}_" + AXIS_MONITORS[signal].format(axis=axis)
     return f"{mount}_{signal}" if axis is None else f"{mount}_{signal}_{axis}"
 
 
 def output_names(mount_names, base_mounts=(), monitors=()):
-    """Names of the plant's outputs (see :func:`output_signals`)."""
+    """Names of the plant's outputs (see :func:`output_signals`).
+
+    Parameters
+    ----------
+    mount_names : sequence of str
+        Mount names, in the system's order.
+    base_mounts : collection of str
+        Mounts on a compliant base (each adds three base DOFs).
+    monitors : sequence of (int, sequence of str)
+        Monitored internal signals of active elements (see :func:`output_signals`).
+
+    Returns
+    -------
+    list of str
+        Output names in plant order.
+    """
     return [s.name for s in output_signals(mount_names, base_mounts, monitors)]
