@@ -198,16 +198,26 @@ def _active(S, res, files):
     if sin is None:
         S.append(("p", "The system has no active mount."))
         return
-    limits = sin["stroke_limit_m"]
-    unlimited = [u for u, v in limits.items() if v is None]
-    if unlimited:
-        what = (f": the actuator model of {', '.join(unlimited)} sets no stroke limit, so this optimum is not "
-                "restricted to a stroke an actuator can deliver; compare the controllers' strokes below.")
-    else:
-        what = " (stroke limits " + ", ".join(f"{u} {1e3 * v:.3g} mm" for u, v in limits.items()) + ")."
-    S.append(("p", f"Sinusoidal optimum (constant X_A, phi_A at each frequency, complex least squares on the "
-                   f"sum of squared transmitted-force amplitudes): {sin['reduction_db_band']:.1f} dB less force "
-                   f"energy over the band, largest stroke {sin['max_stroke_mm']:.3g} mm" + what))
+    lims = sin["limits"] or []
+    words = []
+    for lim in lims:
+        parts = [f"stroke {_f(None if lim['stroke_m'] is None else 1e3 * lim['stroke_m'], '.3g')} mm"
+                 if lim["stroke_m"] is not None else "no stroke limit"]
+        if lim["peak_force_n"] is not None:
+            parts.append(f"peak force {lim['peak_force_n']:.4g} N")
+        if lim["min_pressure_pa"] is not None:
+            parts.append(f"{lim['pressure_name']} above {lim['min_pressure_pa'] / 1e3:.3g} kPa absolute (cavitation)")
+        words.append(f"{lim['input']}: " + ", ".join(parts))
+    binding = sorted({k for row in sin["active_limit"] for a in row if a for k in a.split("+")})
+    free = sin["unconstrained"]
+    S.append(("p", "Sinusoidal optimum within the actuator limits (" + "; ".join(words) + "): complex least "
+                   "squares on the sum of squared transmitted-force amplitudes at each frequency, "
+                   f"{sin['reduction_db_band']:.1f} dB less force energy over the band, largest stroke "
+                   f"{sin['max_stroke_mm']:.3g} mm" + (f"; the {' and '.join(binding)} limit binds" if binding else "")
+                   + f". Without the limits the optimum would give {free['reduction_db_band']:.1f} dB with "
+                   f"{free['max_stroke_mm']:.3g} mm of stroke"
+                   + (": " + "; ".join(free["violations"][:3]) + "." if free["violations"] else
+                      ", within the limits anyway.")))
     des = res["designs"]
     how = {"files": "the design files given", "shipped": "the default rule", "generic": "the default rule",
            "none": "none"}[des["source"]]

@@ -643,15 +643,18 @@ def _decoupling_section(cplx, dec, band):
         response_tra_share_percent_min_in_band=float(np.min(dec.tra_share[inband])), response=dec.to_dict()))
 
 
-def _sinusoidal_section(system, sin):
+def _sinusoidal_section(sin, free):
+    """The optimum within the actuator limits, with the unconstrained optimum for reference."""
     if sin is None:
         return None
-    d = json_safe(sin.to_dict())
-    d["stroke_limit_m"] = {u: system.elements[e].stroke_limit_m for u, e in system.active_inputs}
-    d.update(reduction_db_band=float(10 * np.log10(sin.cost_passive.sum() / sin.cost_active.sum())),
-             max_stroke_mm=float(sin.X_A.max() * 1e3), cost_passive_n2=json_safe(sin.cost_passive),
-             cost_active_n2=json_safe(sin.cost_active))
-    return d
+    d = sin.to_dict()
+    d.update(max_stroke_mm=float(sin.X_A.max() * 1e3), cost_passive_n2=json_safe(sin.cost_passive),
+             cost_active_n2=json_safe(sin.cost_active),
+             stroke_limit_m={lim.input: lim.stroke_m for lim in sin.limits},
+             unconstrained=json_safe(dict(reduction_db_band=free.reduction_db_band,
+                                          max_stroke_mm=float(free.X_A.max() * 1e3),
+                                          violations=list(free.check.violations))))
+    return json_safe(d)
 
 
 def _controller_entries(designs, evals, groups, fb, forces, band, T0):
@@ -722,8 +725,12 @@ def _compute(plan, prog):
 
     prog.step("sinusoidal optimum")
     fb = np.linspace(band[0], band[1], 181)
-    sin = optimal_sinusoidal_input(s, fb, torque_nm=T0) if s.active_inputs else None
-    res["sinusoidal_optimum"] = _sinusoidal_section(s, sin)
+    sin = free = None
+    if s.active_inputs:
+        # within the actuator limits (stroke, peak force, cavitation); the unconstrained optimum for reference
+        sin = optimal_sinusoidal_input(s, fb, torque_nm=T0, static_torque_nm=st.static_torque_nm)
+        free = optimal_sinusoidal_input(s, fb, torque_nm=T0, limits=None, static_torque_nm=st.static_torque_nm)
+    res["sinusoidal_optimum"] = _sinusoidal_section(sin, free)
 
     prog.step("controller designs")
     designs = _synthesise(plan.designs, s, band) if plan.designs.source != "none" else []

@@ -23,7 +23,7 @@ DESCRIPTION = ("Passive and active engine mounts and 6-DOF powertrain mounting s
                "'activemount study SYSTEM.toml'; 'activemount COMMAND --help' describes each command.")
 
 #: Modules (relative to this package) that each register one or more commands.
-COMMAND_MODULES = ["stiffness", "system", "fit", "design", "study", "simulate", "sweep", "export"]
+COMMAND_MODULES = ["stiffness", "system", "fit", "design", "study", "simulate", "sweep", "control", "export"]
 
 
 class _Parser(argparse.ArgumentParser):
