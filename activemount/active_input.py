@@ -79,7 +79,17 @@ _PASSIVE_WORDS = dict(stroke="exceeds the stroke limit", pressure="cavitates", f
 
 
 def force_outputs(system):
-    """Names of every transmitted-force output of a system's plant."""
+    """Names of every transmitted-force output of a system's plant.
+
+    Parameters
+    ----------
+    system : MountingSystem
+
+    Returns
+    -------
+    list of str
+        ``<mount>_F<p|q|r>`` for every mount, in mount order.
+    """
     return force_output_names(m.name for m in system.mounts)
 
 
@@ -906,6 +916,8 @@ class SinusoidalInputResult(Result):
 # ----------------------------------------------------------------------------- 6-DOF entry points
 def _setup(system, f_hz, torque_nm):
     """Checked frequencies (Hz, > 0), torque amplitude (N m, > 0) and the system's active inputs."""
+    if not hasattr(system, "active_inputs") or not hasattr(system, "plant"):
+        raise ParameterError(f"parameter 'system' = {system!r:.60} violates the rule: must be a MountingSystem")
     f = as_f_hz(f_hz)
     check("f_hz", f, positive=True)
     T0 = check("torque_nm", torque_nm, positive=True)

@@ -168,7 +168,8 @@ def design_problems(design, system):
 
     A design applies when its plant is a mounting system (``plant =
     "system"``) and every signal it names is a signal of ``system``'s plant:
-    ``w`` and ``u`` inputs, ``y`` outputs, ``z`` outputs or ``u:<input>``.
+    ``w`` and ``u`` inputs, ``y`` outputs or inputs of ``w`` (a measured
+    reference), ``z`` outputs or ``u:<input>``.
 
     Parameters
     ----------
@@ -189,10 +190,12 @@ def design_problems(design, system):
         inputs += list(WRENCH_INPUTS)
     outputs = set(system.output_names())
     problems = []
-    for key, names, have, what in (("w", design.signals["w"], set(inputs), "input"),
-                                   ("u", design.signals["u"], set(inputs), "input"),
-                                   ("y", design.signals["y"], outputs, "output")):
-        problems += [f"signal {n!r} ({key}) is not an {what} of the plant" for n in names if n not in have]
+    for key, names, have, what in (("w", design.signals["w"], set(inputs), "an input"),
+                                   ("u", design.signals["u"], set(inputs), "an input"),
+                                   # a measurement is a plant output, or a measured reference (one of w)
+                                   ("y", design.signals["y"], outputs | (set(design.signals["w"]) & set(inputs)),
+                                    "an output (or a measured input of w)")):
+        problems += [f"signal {n!r} ({key}) is not {what} of the plant" for n in names if n not in have]
     for n in design.signals["z"]:
         ok = n[2:] in inputs if n.startswith("u:") else n in outputs
         if not ok:
@@ -309,17 +312,23 @@ def _plan_designs(system, system_path, design_files):
 
 
 def _synthesise(plan, system, band):
+    """Every planned controller synthesised on ``system``'s plant, with ``system`` as the device it is judged on."""
     from . import synthesis as syn
+    from .synthesis.device import SystemDevice
+    from .synthesis.lqg import lqg  # the function: syn.lqg is the submodule once it has been imported
 
-    plant = system.plant()
+    device = SystemDevice(system)
     if plan.source == "generic":
+        plant = system.plant()
         out = []
         for name, objective, kw in default_design_specs(system, band):
             gp = syn.generalized_plant(plant, **kw)
-            fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": syn.lqg}[objective]
-            out.append(fn(gp, name=name, band_hz=tuple(band)))
+            fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": lqg}[objective]
+            res = fn(gp, name=name, band_hz=tuple(band))
+            res.device = device
+            out.append(res)
         return out
-    return [d.run(plant=system.plant(**d.plant_options)) for d in plan.designs]
+    return [d.run(plant=system.plant(**d.plant_options), device=device) for d in plan.designs]
 
 
 def _identical_controllers(designs, f_hz, rtol=1e-6):
@@ -362,6 +371,7 @@ class _OutputFolder:
     """
 
     def __init__(self, out):
+        self.given = out
         self.out = Path(out).absolute()
         self.parent = self.out.parent
         self.name = self.out.name
@@ -374,6 +384,9 @@ class _OutputFolder:
     def check(self):
         """Refuse an ``out`` that is not a folder, or a folder that holds anything but a previous study."""
         out = self.out
+        from .cli.outputs import check_output_dir
+
+        check_output_dir(self.given, "--out")
         if not self.name or out == Path(out.anchor):
             raise ParameterError(f"--out: '{out}' cannot be a study folder")
         if out.exists() and not out.is_dir():
@@ -673,9 +686,26 @@ def _controller_entries(designs, evals, groups, fb, forces, band, T0):
             reduction_db_design_band=float(red_design), actuator_peak_m=float(np.max(np.abs(ev.actuator))),
             same_as=[designs[j].name for j in same], same_max_rel_difference=diff if same else None,
             spectra=dict(f_hz=fb, cost_closed_loop_n2=np.sum(np.abs(ev.closed_loop[:, 0, :]) ** 2, axis=0),
-                         stroke_m={u: np.abs(ev.actuator[k, 0, :]) for k, u in enumerate(ev.controls)}))
+                         stroke_m={u: np.abs(ev.actuator[k, 0, :]) for k, u in enumerate(ev.controls)}),
+            judging=_judging(evd.to_dict(), dband))
         out.append(json_safe(entry))
     return out
+
+
+def _judging(ev, band):
+    """The judging figures (``docs/theory.md#judging``) of a design-band evaluation's ``to_dict()``."""
+    key = f"{band[0]:g}-{band[1]:g} Hz"
+    bd = ev["bounds"].get(key) or {}
+    u = next(iter(ev["peak_stroke_m"]), None)
+    act = (ev["actuators"] or {}).get(u) or {}
+    amp = ev["amplification"]
+    return json_safe(dict(
+        worst_amplification_db=amp["worst_db"], worst_amplification_hz=amp["worst_hz"],
+        amplification_band_hz=amp["band_hz"], bound_own_stroke_db=bd.get("own_stroke_db"),
+        gap_own_stroke_db=bd.get("gap_own_db"), bound_stroke_limit_db=bd.get("limit_db"),
+        gap_stroke_limit_db=bd.get("gap_limit_db"), peak_stroke_m=ev["peak_stroke_m"].get(u),
+        stroke_limit_m=ev["stroke_limit_m"].get(u), cavitation_margin_pa=act.get("cavitation_margin_pa"),
+        violations=ev["violations"]))
 
 
 def _compute(plan, prog):

@@ -85,19 +85,16 @@ def test_results_keep_the_spectra_the_plots_show(default_study):
         assert set(c["spectra"]["stroke_m"]) == {"engine_u"}
 
 
-def test_identical_controllers_are_merged_and_said_so(default_study):
-    # LQG with the H2 design's weights is the H2-optimal controller: one line, one row, both names.
+def test_distinct_controllers_are_kept_apart(default_study):
+    # The retuned H2 and LQG designs have different weights: different controllers, one row each.
     r = default_study.results
-    names = [c["name"] for c in r["controllers"]]
-    assert len(default_study.design_results) == 3 and len(names) == 2
-    h2 = next(c for c in r["controllers"] if c["objective"] == "h2")
-    assert h2["same_as"] == ["powertrain LQG"] and h2["same_max_rel_difference"] < 1e-6
-    lqg = next(d for d in default_study.design_results if d.objective == "lqg")
-    h2d = next(d for d in default_study.design_results if d.objective == "h2")
+    assert len(default_study.design_results) == len(r["controllers"]) == 4
+    assert all(c["same_as"] == [] for c in r["controllers"])
     w = 2j * np.pi * np.geomspace(1.0, 200.0, 50)
-    np.testing.assert_allclose(np.asarray(lqg.controller(w)), np.asarray(h2d.controller(w)), rtol=1e-5)
-    md = (default_study.out_dir / "report.md").read_text()
-    assert "powertrain LQG is the same controller as powertrain H2" in md
+    lqg = next(d for d in default_study.design_results if d.objective == "lqg")
+    h2d = next(d for d in default_study.design_results if d.name == "powertrain H2")
+    a, b = np.asarray(lqg.controller(w)).ravel(), np.asarray(h2d.controller(w)).ravel()
+    assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))
 
 
 def test_report_has_what_a_mounting_system_designer_needs(default_study):

@@ -77,17 +77,80 @@ def test_partitioned_statespace_needs_nmeas_and_ncon():
 @pytest.mark.parametrize("kwargs, match", [
     (dict(w=["T"]), r"'w' names 'T', which is not a plant input"),
     (dict(z=["u:F_d"]), r"'z' entry 'u:F_d' names 'F_d', which is not in u"),
-    (dict(y=["nope"]), r"'y' names 'nope', which is not a plant output"),
+    (dict(y=["nope"]), r"'y' names 'nope', which is neither a plant output nor an exogenous input"),
+    (dict(y=["F_a"]), r"'y' names 'F_a', a control input .* the controller knows its own command"),
     (dict(u=["F_d"]), r"signals \['F_d'\] are in both 'w' and 'u'"),
     (dict(weights={"v": 2.0}), r"weight given for 'v', which is neither in w"),
     (dict(weights={"F_T": 0.0}), r"'weight of F_T' = 0 violates the rule: must be non-zero"),
     (dict(weights={"F_T": control.tf([1.0, 0.0], [1.0])}), r"weight of 'F_T' is improper"),
     (dict(weights={"F_T": control.tf([1.0], [1.0, -1.0])}), r"weight of 'F_T' must be stable"),
     (dict(noise={"F_T": 1.0}), r"noise given for 'F_T', which is not a measurement"),
-], ids=["bad_w", "bad_effort", "bad_y", "w_and_u", "stray_weight", "zero_weight", "improper", "unstable",
+], ids=["bad_w", "bad_effort", "bad_y", "y_is_u", "w_and_u", "stray_weight", "zero_weight", "improper", "unstable",
         "noise_not_measured"])
 def test_bad_definitions_are_named(kwargs, match):
     args = dict(w=["F_d"], u=["F_a"], z=["F_T", "u:F_a"], y=["x"])
     args.update(kwargs)
     with pytest.raises(ParameterError, match=match):
         generalized_plant(mass_spring_damper(), **args)
+
+
+def test_a_measured_reference_is_the_exogenous_input_plus_its_noise():
+    # y = [F_d (the disturbance itself, a measured reference), x]: the reference row is the
+    # physical input (100 * w_F), not passed through the plant, with its own sensor noise.
+    G = mass_spring_damper()
+    gp = generalized_plant(G, w=["F_d"], u=["F_a"], z=["F_T", "u:F_a"], y=["F_d", "x"],
+                           weights={"F_d": 100.0, "u:F_a": 5e-3}, noise={"F_d": 0.5, "x": 1e-6})
+    assert gp.y == ["F_d", "x"] and gp.w == ["F_d", "n:F_d", "n:x"]
+    assert gp.y_reference == ("F_d",) and gp.y_physical == ("x",)
+    w = np.geomspace(1.0, 1e4, 20)
+    P = _fr(gp.physical, w)
+    ix = list(G.output_labels).index("x")
+    iy = len(gp.z)  # first measurement row
+    assert np.allclose(P[iy, 0], 100.0) and np.allclose(P[iy, 1], 0.5) and np.allclose(P[iy, 2:], 0.0)
+    assert np.allclose(P[iy + 1, 0], 100.0 * _fr(G, w)[ix, 0], rtol=1e-10)
+    # the scaled problem keeps w -> z and makes the reference row of unit size
+    Ps = _fr(gp.P, w)
+    assert np.allclose(Ps[iy, 0], 100.0 / gp.y_scale[0])
+
+
+def test_close_loop_by_names_is_the_feedback_loop_even_through_both_feedthroughs():
+    # u = K y (positive feedback) with D != 0 in the plant's y/u path and in K: an algebraic loop that
+    # control.interconnect refuses; close_loop must equal control.feedback on the same loop, and
+    # control.interconnect where there is no algebraic loop.
+    from activemount.synthesis.loop import close_loop
+
+    rng = np.random.default_rng(3)
+    A = -np.diag([1.0, 2.0, 5.0]) + 0.3 * rng.standard_normal((3, 3))
+    P = control.ss(A, rng.standard_normal((3, 2)), rng.standard_normal((2, 3)), [[0.0, 0.4], [0.2, 0.0]],
+                   inputs=["T", "u"], outputs=["y", "F"])
+    K = control.ss([[-3.0]], [[1.0]], [[0.7]], [[-0.5]], inputs=["y"], outputs=["u"])
+    cl = close_loop(P, K, inputs=["T"], outputs=["F", "y", "u"])
+    assert cl.input_labels == ["T"] and cl.output_labels == ["F", "y", "u"]
+    # control.feedback: y/u loop of P with K (sign +1), then F from the same loop, as transfer functions
+    s = 1j * np.array([0.3, 1.0, 4.0, 20.0])
+    Pf = np.asarray(P(s))  # (out, in, f)
+    Kf = np.asarray(K(s)).ravel()
+    Pyu_cl = np.asarray(control.feedback(P[0, 1], K, sign=1)(s)).ravel()  # y/u with the loop closed
+    u = Kf * Pf[0, 0] / (1 - Kf * Pf[0, 1])
+    assert np.allclose(Pyu_cl, Pf[0, 1] / (1 - Kf * Pf[0, 1]))
+    H = np.asarray(cl(s))[:, 0, :]
+    assert np.allclose(H[2], u, rtol=1e-10)
+    assert np.allclose(H[1], Pf[0, 0] + Pf[0, 1] * u, rtol=1e-10)
+    assert np.allclose(H[0], Pf[1, 0] + Pf[1, 1] * u, rtol=1e-10)
+    # a strictly proper controller with a measured reference: interconnect agrees by names
+    K2 = control.ss([[-3.0]], [[1.0, 2.0]], [[0.7]], [[0.0, 0.0]], inputs=["T", "y"], outputs=["u"])
+    ic = control.interconnect([P, K2], inplist=["T"], outlist=["F", "u"], inputs=["T"], outputs=["F", "u"])
+    assert np.allclose(np.asarray(ic(s)), np.asarray(close_loop(P, K2, inputs=["T"], outputs=["F", "u"])(s)),
+                       rtol=1e-10)
+
+
+def test_close_loop_names_what_does_not_fit():
+    from activemount.synthesis.loop import close_loop
+
+    P = control.ss([[-1.0]], [[1.0, 1.0]], [[1.0]], [[0.0, 0.0]], inputs=["T", "u"], outputs=["F"])
+    with pytest.raises(ParameterError, match=r"controller input 'x' names no plant output or input"):
+        close_loop(P, control.ss([], [], [], [[1.0]], inputs=["x"], outputs=["u"]))
+    with pytest.raises(ParameterError, match=r"controller outputs \['v'\] are not plant inputs"):
+        close_loop(P, control.ss([], [], [], [[1.0]], inputs=["F"], outputs=["v"]))
+    with pytest.raises(ParameterError, match=r"measures the references \['T'\], which are not among"):
+        close_loop(P, control.ss([], [], [], [[1.0]], inputs=["T"], outputs=["u"]), inputs=[])

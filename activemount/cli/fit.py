@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 
 #: Frequency regimes of the fit (the choices of ``activemount.mounts.quasilinear.REGIMES``).
@@ -34,10 +33,11 @@ def add_parser(sub):
 def run(args):
     from ..io.stiffness import read_stiffness_data
     from ..mounts.quasilinear import estimate_quasilinear
+    from ..mounts.quasilinear.fit import MAX_FIT_POINTS
     from ..validation import check
 
-    A_r = check("--A-r", args.A_r, shape=(), positive=True, allow_none=True)
-    data = read_stiffness_data(args.data)
+    A_r = check("--A-r", args.A_r, shape=(), positive=True, allow_none=True, upper=1.0)
+    data = read_stiffness_data(args.data, max_rows=MAX_FIT_POINTS)  # stops reading at the fit's limit
     if args.rational_mm is not None:
         from ..mounts.rational import fit_rational
 
@@ -51,9 +51,10 @@ def run(args):
 
         save_figure(fit.plot(), args.png)
     if args.json:
+        from ..results import dumps
+
         out = dict(file=str(args.data), **fit.to_dict())
-        json.dump(out, sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        sys.stdout.write(dumps(out, indent=2) + "\n")
         return 0
     sys.stdout.write(f"{args.data}\n{fit.summary()}\n")
     if args.png:

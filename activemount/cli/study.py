@@ -33,11 +33,16 @@ def add_parser(sub):
                    help="static reaction torque of the static-deflection load cases, N m (default: the "
                    "requirements' [static] torque, else 150)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, output_dirs=("out",))
 
 
 def run(args):
     from ..study import run_study
+    from ..validation import check, check_plausible
+
+    check_plausible("--torque-nm", check("--torque-nm", args.torque_nm, positive=True), "torque", what="option")
+    check_plausible("--band-hz", check("--band-hz", args.band_hz, shape=(2,), positive=True, increasing=True),
+                    "frequency", what="option")
 
     try:
         res = run_study(args.system, args.out, torque_nm=args.torque_nm, band_hz=args.band_hz, designs=args.design,
@@ -70,6 +75,13 @@ def run(args):
           f"{ctl['reduction_db_band']:.2f} dB over the study band, {ctl['reduction_db_design_band']:.2f} dB over "
           f"its design band {ctl['design_band_hz'][0]:g}-{ctl['design_band_hz'][1]:g} Hz, "
           f"{'stable' if ctl['stable'] else 'UNSTABLE'}\n")
+        j = ctl.get("judging") or {}
+        if j.get("worst_amplification_db") is not None:
+            gap = "" if j["gap_own_stroke_db"] is None else f", {j['gap_own_stroke_db']:.2f} dB below the bound at " \
+                                                          "its own stroke"
+            stroke = "" if j["peak_stroke_m"] is None else f", peak stroke {j['peak_stroke_m'] * 1e3:.3g} mm"
+            w(f"    worst amplification {j['worst_amplification_db']:+.2f} dB at {j['worst_amplification_hz']:.4g} Hz"
+              f"{gap}{stroke}; " + ("; ".join(j["violations"]) or "every actuator limit holds") + "\n")
     for name in sorted(res.files):
         w(f"  {res.files[name]}\n")
     return 0

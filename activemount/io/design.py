@@ -6,7 +6,7 @@ Schema (paths relative to the design file)::
     objective = "hinf"                          # "hinf" | "h2" | "lqg"
     method = "auto"                             # "riccati" | "lmi" | "auto" (lqg: riccati)
     band_hz = [5.0, 50.0]                       # design band of the evaluation
-    timeout_s = 60.0                            # optional bound of each solver call
+    timeout_s = 60.0                            # optional bound of the whole design (every solver call)
 
     plant = "system"                            # plant source (default "system")
     system = "../systems/powertrain.toml"       # for "system": activemount.load_system(...).plant()
@@ -19,12 +19,16 @@ Schema (paths relative to the design file)::
     w = ["T"]
     u = ["front_u"]
     z = ["front_Fr", "u:front_u"]               # "u:<input>": actuator effort
-    y = ["front_Fr"]
+    y = ["front_Fr"]                            # plant outputs (sensors) and/or inputs of w:
+    # y = ["T", "front_Fr"]                     #   a measured reference (two degrees of freedom)
 
     [weights]                                   # per signal of w and z; missing = 1
     T = 100.0                                   # constant (N m per unit w)
     front_Fr = { gain = 2e-3, poles_hz = [80.0] }
     "u:front_u" = { gain = 1e3, zeros_hz = [20.0], poles_hz = [400.0] }
+
+    # high-pass with a floor: gain s^2/(s^2 + 2 zeta w s + w^2) + floor, w = 2 pi high_pass_hz
+    rear_Fr = { high_pass_hz = 20.0, zeta = 0.5, gain = 2e-2, floor = 1e-3 }
 
     [noise]                                     # sensor noise per measurement (its unit)
     front_Fr = 1.0
@@ -50,12 +54,12 @@ from pathlib import Path
 import control
 import numpy as np
 
-from ..errors import ActiveMountError, ParameterError, SystemFileError
+from ..errors import ActiveMountError, ParameterError, SolverError, SynthesisError, SystemFileError
 from ..synthesis.plant import generalized_plant
-from ..synthesis.riccati import DEFAULT_TIMEOUT_S
-from ..synthesis.weights import shaped_weight
+from ..synthesis.riccati import DEFAULT_TIMEOUT_S, MAX_TIMEOUT_S, time_budget
+from ..synthesis.weights import high_pass_weight, shaped_weight
 from .elements import take_keys
-from .files import read_toml
+from .files import as_path, read_toml
 from .system import load_system
 
 __all__ = [
@@ -77,6 +81,11 @@ _TOP_KEYS = {"name", "objective", "method", "band_hz", "timeout_s", "plant", "sy
              "plant_options", "signals", "weights", "noise", "options"}
 _OPTION_KEYS = {"routine", "solver", "scaling", "rel_tol", "backoff"}
 _WEIGHT_KEYS = {"gain", "zeros_hz", "poles_hz", "zero_pairs", "pole_pairs"}
+#: Highest corner frequency of a weight (Hz): the plausible frequency range's top (overflow beyond it).
+MAX_WEIGHT_HZ = 1e9
+#: Smallest weight gain magnitude (and 1 / the largest): beyond 1e+-15 the scaled problem loses every digit.
+MIN_WEIGHT_GAIN = 1e-15
+_HIGH_PASS_KEYS = {"high_pass_hz", "zeta", "gain", "floor"}
 
 #: Plant sources by name: ``loader(options, system_path, where) -> control.StateSpace``.
 PLANT_SOURCES = {}
@@ -249,13 +258,13 @@ def _freqs(spec, key, where, pairs=False):
                 if not (isinstance(v, list) and len(v) == 2):
                     raise ParameterError("must be [f_hz, zeta]")
                 f, z = float(v[0]), float(v[1])
-                if not (np.isfinite(f) and f > 0 and np.isfinite(z) and z > 0):
-                    raise ParameterError("needs f_hz > 0 and zeta > 0")
+                if not (np.isfinite(f) and 0 < f <= MAX_WEIGHT_HZ and np.isfinite(z) and 0 < z <= 1e3):
+                    raise ParameterError(f"needs 0 < f_hz <= {MAX_WEIGHT_HZ:g} and 0 < zeta <= 1000")
                 out.append((f, z))
             else:
                 f = float(v)
-                if not (np.isfinite(f) and f > 0):
-                    raise ParameterError("must be positive")
+                if not (np.isfinite(f) and 0 < f <= MAX_WEIGHT_HZ):
+                    raise ParameterError(f"must be positive and at most {MAX_WEIGHT_HZ:g} Hz")
                 out.append(f)
         except (TypeError, ValueError) as exc:
             raise SystemFileError(f"{where}: key '{key}' entry {v!r} violates the rule: {exc}") from None
@@ -291,17 +300,16 @@ def weight_from_spec(spec, where="weight"):
                               f"got {spec!r}")
     if not isinstance(spec, dict):
         g = float(spec)
-        if not np.isfinite(g) or g == 0:
-            raise SystemFileError(f"{where}: weight = {spec!r} violates the rule: must be finite and non-zero")
+        if not np.isfinite(g) or not MIN_WEIGHT_GAIN <= abs(g) <= 1 / MIN_WEIGHT_GAIN:
+            raise SystemFileError(f"{where}: weight = {spec!r} violates the rule: must be finite with "
+                                  f"{MIN_WEIGHT_GAIN:g} <= |weight| <= {1 / MIN_WEIGHT_GAIN:g}")
         return g
-    unknown = set(spec) - _WEIGHT_KEYS
-    if unknown:
-        raise SystemFileError(f"{where}: unknown key(s) {sorted(unknown)}; allowed {sorted(_WEIGHT_KEYS)}")
-    if "gain" not in spec:
-        raise SystemFileError(f"{where}: key 'gain' (static gain of the weight) is required")
-    g = spec["gain"]
-    if isinstance(g, bool) or not isinstance(g, (int, float)) or not np.isfinite(g) or g == 0:
-        raise SystemFileError(f"{where}: key 'gain' = {g!r} violates the rule: must be a finite non-zero number")
+    if "high_pass_hz" in spec:
+        return _high_pass_from_spec(spec, where)
+    _table_keys(spec, _WEIGHT_KEYS, where, f" (or {sorted(_HIGH_PASS_KEYS)} for a high-pass weight)",
+                "static gain of the weight")
+    g = _number(spec, "gain", where, f"must be a finite number with {MIN_WEIGHT_GAIN:g} <= |gain| <= "
+                f"{1 / MIN_WEIGHT_GAIN:g}", lambda v: MIN_WEIGHT_GAIN <= abs(v) <= 1 / MIN_WEIGHT_GAIN)
     zs, ps = _freqs(spec, "zeros_hz", where), _freqs(spec, "poles_hz", where)
     zp, pp = _freqs(spec, "zero_pairs", where, True), _freqs(spec, "pole_pairs", where, True)
     nz, npole = len(zs) + 2 * len(zp), len(ps) + 2 * len(pp)
@@ -309,6 +317,32 @@ def weight_from_spec(spec, where="weight"):
         raise SystemFileError(f"{where}: the weight has {nz} zeros but {npole} poles (improper); "
                               "add poles_hz above the band")
     return shaped_weight(g, zs, ps, zp, pp)
+
+
+def _number(spec, key, where, rule, ok, default=None):
+    v = spec.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or not ok(v):
+        raise SystemFileError(f"{where}: key '{key}' = {v!r} violates the rule: {rule}")
+    return float(v)
+
+
+def _table_keys(spec, allowed, where, alternative, gain_meaning):
+    """Unknown keys and the required ``gain`` of a weight table, named."""
+    unknown = set(spec) - allowed
+    if unknown:
+        raise SystemFileError(f"{where}: unknown key(s) {sorted(unknown)}; allowed {sorted(allowed)}{alternative}")
+    if "gain" not in spec:
+        raise SystemFileError(f"{where}: key 'gain' ({gain_meaning}) is required")
+
+
+def _high_pass_from_spec(spec, where):
+    """``{high_pass_hz, zeta, gain, floor}``: ``gain s^2 / (s^2 + 2 zeta w s + w^2) + floor``."""
+    _table_keys(spec, _HIGH_PASS_KEYS, where, " in a high-pass weight", "the high-pass weight's gain above its corner")
+    f = _number(spec, "high_pass_hz", where, "must be a positive corner frequency in Hz", lambda v: v > 0)
+    g = _number(spec, "gain", where, "must be a finite non-zero number", lambda v: v != 0)
+    z = _number(spec, "zeta", where, "must be a positive damping ratio", lambda v: v > 0, default=0.5 ** 0.5)
+    fl = _number(spec, "floor", where, "must be a number >= 0 (the weight at 0 Hz)", lambda v: v >= 0, default=0.0)
+    return high_pass_weight(g, f, zeta=z, floor=fl)
 
 
 def _names(value, where, key):
@@ -352,13 +386,32 @@ class Design:
     """Measurement name -> sensor-noise weight, in the measurement's unit."""
     options: dict = field(default_factory=dict)
     """Solver options (table ``[options]``: ``routine``, ``solver``, ``scaling``, ``rel_tol``, ``backoff``)."""
+    _system: object = field(default=None, repr=False, compare=False)
+    """The loaded system of a ``plant = "system"`` design (cached by :meth:`system`)."""
+
+    def system(self):
+        """The :class:`~activemount.system.MountingSystem` of a ``plant = "system"`` design, loaded once.
+
+        ``None`` for other plant sources (a factory's plant has no device limits the package knows).
+        """
+        if self.plant_source != "system" or PLANT_SOURCES.get("system") is not _system_source:
+            return None
+        if self._system is None:
+            if self.system_path is None:
+                raise SystemFileError(f"{self.path}: key 'system' (path of the system file) is required with "
+                                      "plant = 'system'")
+            self._system = load_system(self.system_path)
+        return self._system
 
     def plant(self):
         """The physical plant (``control.StateSpace`` with named signals) from the plant source."""
         where = f"{self.path}"
         loader = PLANT_SOURCES[self.plant_source]
         try:
-            if self.plant_source == "factory":
+            if self.system() is not None:
+                take_keys(dict(self.plant_options), f"{where}: [plant_options]", optional=("wrench_inputs",))
+                sys = self.system().plant(**self.plant_options)
+            elif self.plant_source == "factory":
                 sys = _factory_source(self.plant_options, self.system_path, where, factory=self.factory)
             else:
                 sys = loader(self.plant_options, self.system_path, where)
@@ -381,26 +434,54 @@ class Design:
         except ParameterError as exc:
             raise SystemFileError(f"{self.path}: [signals]/[weights]/[noise]: {exc}") from None
 
-    def run(self, plant=None):
-        """Synthesize: returns the :class:`DesignResult`.
+    def device(self):
+        """The physical device (:class:`~activemount.synthesis.device.SystemDevice`: actuator limits, the
+        least-squares bound) of a system design with active mounts, else ``None``."""
+        system = self.system()
+        if system is None or not system.active_inputs:
+            return None
+        from ..synthesis.device import SystemDevice
+
+        return SystemDevice(system)
+
+    def run(self, plant=None, *, device=None):
+        """Synthesize: returns the :class:`DesignResult`, with the device attached for a system's plant.
 
         ``plant`` (a ``control.StateSpace`` with the design's signal names) is
-        the plant to design for; default the design's own plant source.
+        the plant to design for; default the design's own plant source, whose
+        device (:meth:`device`) is then attached.  With another ``plant``,
+        ``device`` is that plant's device (a
+        :class:`~activemount.synthesis.device.SystemDevice` or ``None``): the
+        design file's own system is not the plant's.
+
+        ``timeout_s`` bounds the whole design: every solver call (both routes
+        of ``method = "auto"``, both Riccati equations of LQG) shares one
+        deadline.  Synthesis errors (a failed precondition, a solver that
+        failed or ran out of time) name the design file.
         """
         from ..synthesis.lqg import lqg
         from ..synthesis.synthesize import h2, hinf
 
-        gp = self.generalized_plant(plant)
-        common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
-        opts = dict(self.options)
-        opts.pop("scaling", None)
-        if self.objective == "lqg":
-            return lqg(gp, **common)
-        if self.objective == "h2":
-            opts.pop("routine", None)
-            opts.pop("rel_tol", None)
-            return h2(gp, method=self.method, **common, **opts)
-        return hinf(gp, method=self.method, **common, **opts)
+        with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):
+            gp = self.generalized_plant(plant)
+            common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
+            opts = dict(self.options)
+            opts.pop("scaling", None)
+            try:
+                if self.objective == "lqg":
+                    res = lqg(gp, **common)
+                elif self.objective == "h2":
+                    opts.pop("routine", None)
+                    opts.pop("rel_tol", None)
+                    res = h2(gp, method=self.method, **common, **opts)
+                else:
+                    res = hinf(gp, method=self.method, **common, **opts)
+            except (SynthesisError, SolverError) as exc:
+                if str(exc).startswith(str(self.path)):
+                    raise
+                raise type(exc)(f"{self.path}: {exc}") from None
+        res.device = self.device() if plant is None else device
+        return res
 
 
 def load_design(path):
@@ -425,7 +506,7 @@ def load_design(path):
         Naming the file and the key for an unknown or missing key, a bad
         value, a missing system file or an unregistered plant factory.
     """
-    path = Path(path)
+    path = as_path(path, "load_design", "design file")
     spec = read_toml(path, what="design file")
     where = str(path)
     unknown = set(spec) - _TOP_KEYS
@@ -434,6 +515,9 @@ def load_design(path):
     name = spec.get("name", path.stem)
     if not isinstance(name, str):
         raise SystemFileError(f"{where}: key 'name' must be text, got {name!r}")
+    for key in ("objective", "method", "plant"):
+        if key in spec and not isinstance(spec[key], str):
+            raise SystemFileError(f"{where}: key '{key}' = {spec[key]!r:.60} must be text")
     objective = spec.get("objective", "hinf")
     if objective not in OBJECTIVES:
         raise SystemFileError(f"{where}: key 'objective' = {objective!r} must be one of {list(OBJECTIVES)}")
@@ -449,8 +533,9 @@ def load_design(path):
             or not 0 < band[0] < band[1] or not np.all(np.isfinite(band))):
         raise SystemFileError(f"{where}: key 'band_hz' = {band!r} must be [lo, hi] with 0 < lo < hi (Hz)")
     timeout = spec.get("timeout_s", DEFAULT_TIMEOUT_S)
-    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0:
-        raise SystemFileError(f"{where}: key 'timeout_s' = {timeout!r} must be a positive number (s)")
+    if (isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout <= MAX_TIMEOUT_S):
+        raise SystemFileError(f"{where}: key 'timeout_s' = {timeout!r} must be a positive number of seconds, at "
+                              f"most {MAX_TIMEOUT_S:g} (one day)")
     source = spec.get("plant", "system")
     if source not in PLANT_SOURCES:
         raise SystemFileError(f"{where}: key 'plant' = {source!r} is not a known plant source "
@@ -460,7 +545,8 @@ def load_design(path):
         raise SystemFileError(f"{where}: key 'system' must be a path (text), got {system!r}")
     system_path = (path.parent / system).resolve() if system is not None else None
     if system_path is not None and not system_path.is_file():
-        raise SystemFileError(f"{where}: key 'system' = {system!r}: no such file ({system_path})")
+        what = "is not a regular file (a pipe, device or socket)" if system_path.exists() else "no such file"
+        raise SystemFileError(f"{where}: key 'system' = {system!r}: {what} ({system_path})")
     factory = spec.get("factory")
     if source == "factory" and factory is None:
         raise SystemFileError(f"{where}: key 'factory' (the name of a registered plant factory) is required with "
@@ -482,6 +568,17 @@ def load_design(path):
         raise SystemFileError(f"{where}: [signals] needs exactly the keys w, u, z, y "
                               f"(missing {sorted(missing)}, unknown {sorted(unknown)})")
     signals = {k: _names(sig[k], f"{where}: [signals]", k) for k in ("w", "u", "z", "y")}
+    if all(z.startswith("u:") for z in signals["z"]):
+        raise SystemFileError(f"{where}: [signals] key 'z' = {signals['z']!r} holds only actuator-effort terms "
+                              "('u:...'): the optimum is then no control at all (K = 0); add the transmitted "
+                              "forces or motions to be reduced to z")
+    for s in signals["y"]:
+        if s in signals["u"]:
+            raise SystemFileError(f"{where}: [signals] key 'y' entry {s!r} is an actuator input (in u): the "
+                                  "controller knows its own command; y names plant outputs (sensors) or inputs "
+                                  "of w (a measured reference)")
+    if len(set(signals["y"])) != len(signals["y"]):
+        raise SystemFileError(f"{where}: [signals] key 'y' = {signals['y']!r} names a measurement twice")
     wtab = spec.get("weights", {})
     ntab = spec.get("noise", {})
     for tab, label in ((wtab, "weights"), (ntab, "noise")):
@@ -489,6 +586,10 @@ def load_design(path):
             raise SystemFileError(f"{where}: key '{label}' must be a table")
     weights = {k: weight_from_spec(v, f"{where}: [weights] key '{k}'") for k, v in wtab.items()}
     noise = {k: weight_from_spec(v, f"{where}: [noise] key '{k}'") for k, v in ntab.items()}
+    stray = [k for k in noise if k not in signals["y"]]
+    if stray:
+        raise SystemFileError(f"{where}: [noise] key {stray[0]!r} is not a measurement ([signals] y = "
+                              f"{signals['y']!r}); sensor noise belongs to a measured signal")
     opts = spec.get("options", {})
     if not isinstance(opts, dict) or set(opts) - _OPTION_KEYS:
         bad = sorted(set(opts) - _OPTION_KEYS) if isinstance(opts, dict) else opts

@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from pathlib import Path
 
 import numpy as np
 
@@ -45,7 +44,7 @@ from ..mounts.elements import TabulatedElement, VoigtElement
 from ..mounts.hydraulic import HydraulicMount
 from ..mounts.presets import get_preset
 from ..validation import check
-from .files import read_csv, read_toml, resolve_relative
+from .files import as_path, read_csv, read_toml, resolve_relative
 
 __all__ = [
     "MODELS",
@@ -192,7 +191,7 @@ def load_element(path):
     SystemFileError
         Naming the file and the offending key or value.
     """
-    path = Path(path)
+    path = as_path(path, "load_element", "parameter file")
     spec = read_toml(path, what="parameter file")
     name = spec.pop("name", path.stem)
     if not isinstance(name, str):

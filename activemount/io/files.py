@@ -29,18 +29,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DataFileError, SystemFileError
+from ..errors import DataFileError, ParameterError, SystemFileError
 
 __all__ = [
+    "read_text",
+    "as_path",
+    "read_toml",
+    "read_csv",
+    "CsvTable",
+    "resolve_relative",
+    "MAX_TOML_BYTES",
     "MAX_CSV_BYTES",
     "MAX_CSV_ROWS",
-    "MAX_TOML_BYTES",
     "MAX_TOML_DEPTH",
-    "CsvTable",
-    "read_csv",
-    "read_text",
-    "read_toml",
-    "resolve_relative",
 ]
 
 #: Largest TOML file read (bytes): system and design files are a few kB.
@@ -59,9 +60,43 @@ _UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 _UTF32_BOMS = (b"\xff\xfe\x00\x00", b"\x00\x00\xfe\xff")
 
 
+def as_path(path, who="path", what="file"):
+    """``path`` as a :class:`Path`; anything but text or a path-like object is a :class:`ParameterError`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The path given.
+    who : str
+        The function or option, for the message.
+    what : str
+        What the file is, for the message.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ParameterError
+        For anything that is not text or path-like (e.g. a dict or a number).
+
+    Examples
+    --------
+    >>> as_path("systems/x.toml").name
+    'x.toml'
+    """
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if not isinstance(path, (str, os.PathLike)) or not str(path):
+        raise ParameterError(f"{who}: parameter 'path' = {path!r:.60} violates the rule: must be the path of a "
+                             f"{what} (text or pathlib.Path)")
+    return Path(path)
+
+
 def _read_bytes(path, max_bytes, what, error):
     """Bytes of a regular file, refusing pipes, devices, directories and files over ``max_bytes``."""
-    path = Path(path)
+    path = as_path(path, what=what)
     try:
         st = os.stat(path)
     except FileNotFoundError:
