@@ -69,6 +69,7 @@ __all__ = [
     "order_sweep",
     "order_amplitudes",
     "convergence_cycles",
+    "harmonic_convergence_cycles",
     "sample_rate_rule",
     "FxLMSInfo",
     "HarmonicFxLMSResult",
@@ -800,6 +801,123 @@ def _order_setup(system, rpm, order, torque_nm):
     return r, order * r / 60.0, A
 
 
+def _harmonic_parts(system, rpm, n, torque_nm, outputs, limits, static_torque_nm):
+    """Speeds, order frequencies and torques, actuators, errors, limits, stroke caps (m) and the plant's FRF
+    ``[errors, x_A, p] x [T, actuators]`` at the order frequencies."""
+    r, f, A = _order_setup(system, rpm, n, torque_nm)
+    acts = _actuators(system)
+    errs = _errors(system, outputs)
+    lims = actuator_limits(system, limits, static_torque_nm=static_torque_nm)
+    caps = np.array([np.inf if c is None else c for c in _stroke_caps(lims, acts)])
+    mon = [lim.stroke_output for lim in lims] + [lim.pressure_output or lim.stroke_output for lim in lims]
+    H = np.asarray(system.frf(f, outputs=errs + mon, inputs=["T"] + acts, method="direct").frdata)
+    return r, f, A, acts, errs, lims, caps, H
+
+
+def harmonic_convergence_cycles(system, rpm, *, order=2.0, torque_nm=100.0, outputs=None,
+                                step_size=DEFAULT_STEP_SIZE, secondary_path_error_deg=0.0, leakage=0.0,
+                                limits="device", tol_db=0.5, max_cycles=5000, static_torque_nm=0.0):
+    """Order cycles the filtered-x LMS needs, from rest, to bring the error cost within ``tol_db`` of its final value.
+
+    The averaged (harmonic) algorithm, one step per order cycle at a steady
+    speed (``docs/theory.md#fxlms``): averaged over a cycle the update of
+    :func:`simulate_fxlms` is ``W <- P(W - (alpha / lambda)(G^^H (D + G W) + beta lambda W))``
+    with ``alpha = step_size``, ``lambda`` the largest eigenvalue of ``G^^H G^^``
+    and ``P`` the projection onto the stroke discs, from ``W = 0``.  The error
+    cost ``sum |D + G W|^2`` is followed cycle by cycle, without a time
+    simulation; the result is the first cycle after which it stays within
+    ``tol_db`` of its limit.  With an exact model, one actuator and no binding
+    stroke the excess cost decays as ``exp(-2 alpha n)``: ``n = ln((R - 1) /
+    (10^(tol_db / 10) - 1)) / (2 alpha)`` with ``R`` the passive-to-final cost ratio.
+    The time-domain counterpart is :func:`convergence_cycles` of a
+    :func:`simulate_fxlms` run.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        With at least one active mount.
+    rpm : float or array_like
+        Engine speed(s), rev/min (each held steady).
+    order : float
+        Engine order.
+    torque_nm : float, (rpm, amplitude) table or Engine
+        Torque amplitude of the order, N m.
+    outputs : list of str, optional
+        Error signals; default the transmitted forces.
+    step_size : float
+        Normalised step size ``alpha`` in (0, 1].
+    secondary_path_error_deg, leakage : float
+        As for :func:`harmonic_fxlms`.
+    limits : "device", None or dict
+        Actuator limits (the stroke is projected).
+    tol_db : float
+        Band around the final cost, dB (> 0).
+    max_cycles : int
+        Cycles followed at most.
+    static_torque_nm : float
+        Static torque of the static chamber pressure, N m.
+
+    Returns
+    -------
+    ndarray
+        Cycles per speed (float); ``inf`` where the algorithm does not
+        converge within ``max_cycles`` (unstable, or slower).
+
+    Examples
+    --------
+    >>> import activemount as am
+    >>> s = am.load_system(am.io.shipped_file("systems", "powertrain_1active_3passive.toml"))
+    >>> harmonic_convergence_cycles(s, [900.0, 3000.0], outputs=["engine_Fr", "transmission_Fr"]).shape
+    (2,)
+    """
+    n, theta, beta = _check_common(order, secondary_path_error_deg, leakage)
+    alpha = check("step_size", step_size, shape=(), positive=True, upper=1.0)
+    tol = check("tol_db", tol_db, shape=(), positive=True)
+    kmax = int(check("max_cycles", max_cycles, shape=(), integer=True, lower=1, upper=10**7))
+    r, _f, A, acts, errs, _lims, caps, H = _harmonic_parts(system, rpm, n, torque_nm, outputs, limits,
+                                                           static_torque_nm)
+    ne, na = len(errs), len(acts)
+    G = np.moveaxis(H[:ne, 1:, :], -1, 0)                          # (speed, error, actuator)
+    D = (H[:ne, 0, :] * A[None, :]).T                              # (speed, error)
+    Gh = G * np.exp(1j * np.radians(theta))
+    gx = np.abs(np.stack([H[ne + j, 1 + j, :] for j in range(na)], axis=1))   # (speed, actuator): |x_A / u|
+    cap_u = caps[None, :] / gx
+    GhH = np.conj(np.swapaxes(Gh, 1, 2))
+    lam = np.linalg.eigvalsh(GhH @ Gh)[:, -1]
+    a = GhH @ G + beta * lam[:, None, None] * np.eye(na)
+    b = np.einsum("kue,ke->ku", GhH, D)
+    mu = alpha / lam
+    Wf = np.zeros((r.size, na), complex)
+    final = np.full(r.size, np.nan)
+    for k in range(r.size):
+        Wk, stable, _ = _harmonic_fixed_point(G[k], Gh[k], D[k], gx[k], caps, beta)
+        if stable:
+            Wf[k], final[k] = Wk, np.sum(np.abs(D[k] + G[k] @ Wk) ** 2)
+    band = final * (10 ** (tol / 10) - 1)                          # allowed |cost - final|, N^2
+    gnorm = np.sqrt(np.linalg.eigvalsh(np.conj(np.swapaxes(G, 1, 2)) @ G)[:, -1])
+    e_final = np.sqrt(final)
+    W = np.zeros((r.size, na), complex)
+    last_off = np.full(r.size, -1)
+    active = np.isfinite(final)
+    out = np.full(r.size, np.inf)
+    for k in range(kmax + 1):
+        cost = np.sum(np.abs(D + np.einsum("keu,ku->ke", G, W)) ** 2, axis=1)
+        with np.errstate(invalid="ignore"):
+            last_off[active & ~(np.abs(cost - final) <= band)] = k
+        # |cost - final| <= |G d|^2 + 2 |E_final| |G d| with d = W - W_final, and |d| only shrinks from here on
+        # (the averaged map contracts towards its fixed point): once that bound is inside the band, it stays.
+        gd = gnorm * np.linalg.norm(W - Wf, axis=1)
+        done = active & (gd**2 + 2 * e_final * gd <= band)
+        out[done] = last_off[done] + 1.0
+        active &= ~done
+        if not active.any():
+            break
+        W = W - mu[:, None] * (np.einsum("kuv,kv->ku", a, W) + b)
+        over = np.abs(W) > cap_u
+        W[over] *= cap_u[over] / np.abs(W[over])
+    return out
+
+
 def harmonic_fxlms(system, rpm, *, order=2.0, torque_nm=100.0, outputs=None, secondary_path_error_deg=0.0,
                    leakage=0.0, limits="device", static_torque_nm=0.0):
     """The converged filtered-x LMS per engine speed: the fixed point of the averaged algorithm.
@@ -838,14 +956,7 @@ def harmonic_fxlms(system, rpm, *, order=2.0, torque_nm=100.0, outputs=None, sec
         beyond 90 degrees it is unstable (reported, forces NaN).
     """
     n, theta, beta = _check_common(order, secondary_path_error_deg, leakage)
-    r, f, A = _order_setup(system, rpm, n, torque_nm)
-    acts = _actuators(system)
-    errs = _errors(system, outputs)
-    lims = actuator_limits(system, limits, static_torque_nm=static_torque_nm)
-    caps = np.array([np.inf if c is None else c for c in _stroke_caps(lims, acts)])
-    mon = [lim.stroke_output for lim in lims] + [lim.pressure_output or lim.stroke_output for lim in lims]
-    frd = system.frf(f, outputs=errs + mon, inputs=["T"] + acts, method="direct")
-    H = np.asarray(frd.frdata)
+    r, f, A, acts, errs, lims, caps, H = _harmonic_parts(system, rpm, n, torque_nm, outputs, limits, static_torque_nm)
     ne, na = len(errs), len(acts)
     rot = np.exp(1j * np.radians(theta))
     W = np.zeros((na, r.size), complex)
@@ -945,25 +1056,35 @@ class OrderSweepResult(Result):
 
 
 def _feedback_loop(system, controller, f, errs, A):
-    """Closed-loop forces and commands of a feedback controller ``u = K y`` (signals named after the plant's)."""
+    """Closed-loop forces and commands of a controller ``u = K y`` (signals named after the plant's).
+
+    ``y`` are plant outputs (sensors) or the torque ``T`` itself (a measured reference, the
+    two-degree-of-freedom designs): that input's row is the torque amplitude, untouched by ``u``.
+    """
     K = getattr(controller, "controller", controller)
     ys, us = list(K.input_labels), list(K.output_labels)
     plant_in = system.input_names
     known_out = system.output_names()
     for s in ys:
-        if s not in known_out:
-            raise ParameterError(f"controller input {s!r} is not a plant output")
+        if s not in known_out and s != "T":
+            raise ParameterError(f"controller input {s!r} is not a plant output (nor the torque T, a measured "
+                                 "reference)")
     for s in us:
         if s not in plant_in or s == "T":
             raise ParameterError(f"controller output {s!r} is not an actuator input of the plant ({plant_in[1:]})")
-    frd = system.frf(f, outputs=errs + ys, inputs=["T"] + us, method="direct")
+    sensed = [s for s in ys if s != "T"]
+    frd = system.frf(f, outputs=errs + sensed, inputs=["T"] + us, method="direct")
     H = np.asarray(frd.frdata)
     ne = len(errs)
+    rows = {s: H[ne + i] for i, s in enumerate(sensed)}
+    ref = np.zeros((1 + len(us), f.size), complex)
+    ref[0] = 1.0  # y = T: one per unit torque, no path from the commands
+    Hy = np.stack([rows.get(s, ref) for s in ys]) if ys else np.zeros((0, 1 + len(us), f.size), complex)
     Kf = np.asarray(K(2j * np.pi * f)).reshape(len(us), len(ys), f.size)
     F = np.empty((ne, f.size), complex)
     U = np.empty((len(us), f.size), complex)
     for k in range(f.size):
-        Hyt, Hyu = H[ne:, 0, k], H[ne:, 1:, k]
+        Hyt, Hyu = Hy[:, 0, k], Hy[:, 1:, k]
         Kk = Kf[:, :, k]
         u = np.linalg.solve(np.eye(len(us)) - Kk @ Hyu, Kk @ Hyt) * A[k]
         F[:, k] = H[:ne, 0, k] * A[k] + H[:ne, 1:, k] @ u
@@ -991,8 +1112,9 @@ def order_sweep(system, engine, rpm, *, orders=None, outputs=None, limits="devic
     secondary_path_error_deg, leakage : float
         Of the filtered-x LMS (:func:`harmonic_fxlms`).
     controller : control.StateSpace or DesignResult, optional
-        A feedback controller ``u = K y`` whose inputs are plant outputs and
-        outputs actuator inputs (a design's ``controller``).
+        A controller ``u = K y`` whose inputs are plant outputs (or the torque
+        ``T``, a measured reference) and outputs actuator inputs (a design's
+        ``controller``).
     controller_name : str, optional
     static_torque_nm : float
 

@@ -17,6 +17,7 @@ from activemount.feedforward import (
     _discrete,
     _simulate_open,
     convergence_cycles,
+    harmonic_convergence_cycles,
     harmonic_fxlms,
     order_amplitudes,
     order_sweep,
@@ -306,3 +307,40 @@ def test_feedback_closed_loop_of_a_shipped_design_agrees_with_its_own_evaluation
     F, U = sw.feedback[0]
     np.testing.assert_allclose(F, ev.closed_loop[:, 0, :], rtol=1e-6)
     np.testing.assert_allclose(U, ev.actuator[:, 0, :], rtol=1e-6)
+
+
+def test_two_degree_of_freedom_design_in_the_order_sweep_agrees_with_its_own_evaluation(system):
+    # the controller measures the torque T itself (a measured reference) as well as engine_Fr
+    design = am.run_design(REPO / "designs" / "powertrain_h2_2dof.toml")
+    assert "T" in design.controller.input_labels
+    rpm = np.array([900.0, 1500.0, 3000.0])
+    sw = order_sweep(system, 100.0, rpm, outputs=FOUR, controller=design)
+    ev = design.evaluate(f_hz=2.0 * rpm / 60, outputs=FOUR, inputs=["T"], input_amplitude={"T": 100.0})
+    F, U = sw.feedback[0]
+    np.testing.assert_allclose(F, ev.closed_loop[:, 0, :], rtol=1e-6)
+    np.testing.assert_allclose(U, ev.actuator[:, 0, :], rtol=1e-6)
+
+
+@pytest.mark.parametrize("theta", [0.0, 60.0])
+def test_harmonic_convergence_agrees_with_the_time_domain_run(system, theta):
+    # two methods: the averaged map cycle by cycle, and the simulated run demodulated window by window
+    n_h = harmonic_convergence_cycles(system, 900.0, outputs=FOUR, secondary_path_error_deg=theta)[0]
+    r = simulate_fxlms(system, 900.0, outputs=FOUR, t_end_s=4.0, secondary_path_error_deg=theta)
+    assert n_h == pytest.approx(convergence_cycles(r), abs=3.0)
+
+
+def test_harmonic_convergence_closed_form_and_limits(system):
+    # exact model, one actuator, stroke not binding: n = ln((R - 1) / (10^(tol/10) - 1)) / (2 alpha)
+    h = harmonic_fxlms(system, 900.0, outputs=FOUR, limits=None)
+    R = float(h.cost_passive[0] / h.cost_active[0])
+    for alpha, tol in ((0.1, 0.5), (0.05, 0.2)):
+        n = harmonic_convergence_cycles(system, 900.0, outputs=FOUR, limits=None, step_size=alpha, tol_db=tol)[0]
+        # the averaged map decays by (1 - alpha) per cycle: the closed form with -ln(1 - alpha) for alpha
+        exact = math.log((R - 1) / (10 ** (tol / 10) - 1)) / (-2 * math.log(1 - alpha))
+        assert math.ceil(exact - 1e-9) == n
+    # beyond 90 degrees of model error it never converges
+    assert harmonic_convergence_cycles(system, 900.0, outputs=FOUR, secondary_path_error_deg=100.0)[0] == math.inf
+    with pytest.raises(ParameterError, match=r"'step_size' = 1.5"):
+        harmonic_convergence_cycles(system, 900.0, step_size=1.5)
+    with pytest.raises(ParameterError, match=r"'tol_db' = 0"):
+        harmonic_convergence_cycles(system, 900.0, tol_db=0.0)
