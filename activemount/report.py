@@ -196,31 +196,78 @@ def _passive(S, res, files):
         S.append(("img", ("forces_passive.png", "Transmitted force per mount, passive (dB re 1 N)")))
 
 
-def _active(S, res, files):
-    S.append(("h2", "Active control"))
-    sin = res.get("sinusoidal_optimum")
-    if sin is None:
-        S.append(("p", "The system has no active mount."))
-        return
-    lims = sin["limits"] or []
+_BAND_SOURCE = {"given": "given with --band-hz", "designs": "the band the designs share",
+                "default": "the default band: the designs give none they share"}
+
+
+def _limit_words(lims):
     words = []
-    for lim in lims:
-        parts = [f"stroke {_f(None if lim['stroke_m'] is None else 1e3 * lim['stroke_m'], '.3g')} mm"
-                 if lim["stroke_m"] is not None else "no stroke limit"]
+    for lim in lims or []:
+        parts = [f"stroke {1e3 * lim['stroke_m']:.3g} mm" if lim["stroke_m"] is not None else "no stroke limit"]
         if lim["peak_force_n"] is not None:
             parts.append(f"peak force {lim['peak_force_n']:.4g} N")
         if lim["min_pressure_pa"] is not None:
             parts.append(f"{lim['pressure_name']} above {lim['min_pressure_pa'] / 1e3:.3g} kPa absolute (cavitation)")
         words.append(f"{lim['input']}: " + ", ".join(parts))
-    binding = sorted({k for row in sin["active_limit"] for a in row if a for k in a.split("+")})
-    free = sin["unconstrained"]
-    S.append(("p", "Sinusoidal optimum within the actuator limits (" + "; ".join(words) + "): complex least "
-                   "squares on the sum of squared transmitted-force amplitudes at each frequency, "
-                   f"{sin['reduction_db_band']:.1f} dB less force energy over the band, largest stroke "
-                   f"{sin['max_stroke_mm']:.3g} mm" + (f"; the {' and '.join(binding)} limit binds" if binding else "")
-                   + f". Without the limits the optimum would give {free['reduction_db_band']:.1f} dB with "
-                   f"{free['max_stroke_mm']:.3g} mm of stroke"
-                   + (": " + "; ".join(free["violations"][:3]) + "." if free["violations"] else
+    return "; ".join(words)
+
+
+def _strokes(ln):
+    return ", ".join(f"{_mm(v)} / {_mm(ln['stroke_limit_m'].get(u))}" for u, v in ln["peak_stroke_m"].items()) or "-"
+
+
+def _margins(ln):
+    return ", ".join(f"{v / 1e3:.3g}" for v in ln["cavitation_margin_pa"].values() if v is not None) or "-"
+
+
+def _merged_words(res):
+    out = []
+    for c in res["controllers"]:
+        if not c["same_as"]:
+            continue
+        content = c.get("same_content") or []
+        others = [n for n in c["same_as"] if n not in content]
+        if content:
+            out.append(f"{', '.join(content)} {'has' if len(content) == 1 else 'have'} the same design content as "
+                       f"{c['name']} (generalized plant, objective, route and options): designed once, one line and "
+                       "one row for them")
+        if others:
+            out.append(f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} the same controller as "
+                       f"{c['name']} (their frequency responses agree to {c['same_max_rel_difference']:.1e} relative "
+                       "over 0.5-500 Hz): one line and one row for them")
+    return out
+
+
+def _active(S, res, files):
+    S.append(("h2", "Active control"))
+    a = res.get("active_control")
+    if a is None:
+        S.append(("p", "The system has no active mount."))
+        return
+    lo, hi = a["band_hz"]
+    wl, wh = a["amplification_band_hz"]
+    S.append(("p", f"Every line is judged on one objective and one band (docs/theory.md#judging): the objective is "
+                   f"the sum of |F|^2 over {', '.join(a['objective'])} ({a['objective_how']}), the band "
+                   f"{lo:g}-{hi:g} Hz ({_BAND_SOURCE[a['band_source']]}), the torque {a['torque_nm']:g} N m. "
+                   "In-band reduction: passive over active energy of the objective on a uniform grid of the band "
+                   f"(positive = less force). Worst amplification: the largest ratio over {wl:g}-{wh:g} Hz (+ = more "
+                   "force than passive). Peak stroke |x_A| and the smallest cavitation margin (the lowest absolute "
+                   "chamber pressure less the vapour pressure; negative = cavitates): for a controller over "
+                   f"{wl:g}-{wh:g} Hz, for the bound over the band, where it is defined. Actuator limits: "
+                   f"{_limit_words(a['limits'])}."))
+    bound = next(ln for ln in a["lines"] if ln["kind"] == "bound")
+    binding = bound["details"].get("binding_limits") or []
+    share = bound["details"].get("binding_share") or {}
+    free = a["unconstrained"]
+    S.append(("p", "The least-squares bound within the actuator's limits is the sinusoidal optimum within them: the "
+                   "same computation (at each frequency the command amplitude and phase that minimise the objective, "
+                   "projected onto the stroke, force and cavitation limits), so it is one line. "
+                   + (f"The {' and '.join(binding)} limit binds at "
+                      + ", ".join(f"{100 * share[k]:.0f}%" for k in binding) + " of the band's frequencies. "
+                      if binding else "No limit binds. ")
+                   + f"Without the limits (for reference only, not drawn) the optimum would give "
+                   f"{free['reduction_db']:.2f} dB with {_mm(max(free['peak_stroke_m'].values()))} mm of stroke"
+                   + (": " + "; ".join(free["violations"]) + "." if free["violations"] else
                       ", within the limits anyway.")))
     des = res["designs"]
     how = {"files": "the design files given", "shipped": "the default rule", "generic": "the default rule",
@@ -228,58 +275,99 @@ def _active(S, res, files):
     S.append(("p", f"Controllers ({how}). Default rule: {des['rule']}"))
     if des["notes"]:
         S.append(("list", [f"{note}." for note in des["notes"]]))
+    merged = _merged_words(res)
+    if merged:
+        S.append(("p", " ".join(f"{m}." for m in merged)))
+    rows = []
+    for ln in a["lines"]:
+        if ln["kind"] == "passive":
+            continue
+        amp = "-" if ln["worst_amplification_db"] is None else \
+            f"{ln['worst_amplification_db']:+.2f} at {ln['worst_amplification_hz']:.4g} Hz"
+        d = ln["details"]
+        own = "-" if d.get("bound_own_stroke_db") is None else \
+            f"{d['bound_own_stroke_db']:.2f} (gap {d['gap_own_stroke_db']:.2f})"
+        name = ln["name"] + ("" if ln["kind"] != "bound" else " (= sinusoidal optimum)") + \
+            "".join(f" = {n}" for n in ln["same_as"])
+        rows.append([name, f"{ln['reduction_db']:.2f}", amp, _strokes(ln), _margins(ln), own,
+                     "; ".join(ln["violations"]) or "none"])
+    S.append(("table", (["line", f"in-band reduction {lo:g}-{hi:g} Hz (dB)", f"worst amplification {wl:g}-{wh:g} Hz "
+                         "(dB)", "peak stroke / limit (mm)", "cavitation margin (kPa)",
+                         "bound at its own peak stroke (dB)", "violations"], rows)))
+    S.append(("p", "A per-frequency optimum (the bound) never puts more force than passive where u = 0 is "
+                   "feasible: it has no amplification. The bound at a controller's own peak stroke (over "
+                   f"{wl:g}-{wh:g} Hz) is the best any input of that stroke could do in the band; the gap is the "
+                   "bound minus the controller's reduction."))
+    for n in a["notes"]:
+        S.append(("p", "Note: " + n + "."))
     ctrl = res["controllers"]
-    for c in ctrl:
-        if c["same_as"]:
-            S.append(("p", f"{', '.join(c['same_as'])} {'is' if len(c['same_as']) == 1 else 'are'} the same "
-                           f"controller as {c['name']} (their frequency responses agree to "
-                           f"{c['same_max_rel_difference']:.1e} relative over 0.5-500 Hz): one line and one row "
-                           "for them."))
     if ctrl:
-        head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable",
-                "margin", "reduction, study band (dB)", "reduction, design band (dB)", "peak stroke (mm)",
-                "solve (s)"]
+        head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable", "margin",
+                "design band (Hz)", "solve (s)"]
         rows = []
         for c in ctrl:
             m = c["margins"]
             margin = next((f"{k} {v:.3g}" for k, v in m.items() if isinstance(v, (int, float))), "-")
-            name = c["name"] + "".join(f" = {n}" for n in c["same_as"])
-            rows.append([name, c["objective"], c["method"], _f(c["achieved_norm"], ".5g"),
-                         _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
-                         "yes" if c["stable"] else "NO", margin, f"{c['reduction_db_band']:.2f}",
-                         f"{c['reduction_db_design_band']:.2f} ({c['design_band_hz'][0]:g}-"
-                         f"{c['design_band_hz'][1]:g} Hz)",
-                         f"{c['actuator_peak_m'] * 1e3:.3g}", f"{c['solve_time_s']:.2f}"])
-        S.append(("p", "The achieved norm is computed from the closed loop formed again from the plant and the "
-                       "controller; the solver's own claim is shown for comparison only. Reductions: passive over "
-                       "closed-loop energy of all transmitted forces in the band."))
+            band = "-" if c["design_band_hz"] is None else f"{c['design_band_hz'][0]:g}-{c['design_band_hz'][1]:g}"
+            rows.append([c["name"] + "".join(f" = {n}" for n in c["same_as"]), c["objective"], c["method"],
+                         _f(c["achieved_norm"], ".5g"), _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
+                         "yes" if c["stable"] else "NO", margin, band, f"{c['solve_time_s']:.2f}"])
+        S.append(("p", "The controllers' synthesis: the achieved norm is computed from the closed loop formed again "
+                       "from the plant and the controller; the solver's own claim is shown for comparison only."))
         S.append(("table", (head, rows)))
-        jrows = []
-        for c in ctrl:
-            j = c.get("judging") or {}
-            if not j:
-                continue
-            lo, hi = j["amplification_band_hz"]
-            amp = f"{_f(j['worst_amplification_db'], '+.2f')} at {_f(j['worst_amplification_hz'], '.4g')} Hz"
-            jrows.append([c["name"], amp,
-                          f"{_f(j['bound_own_stroke_db'], '.2f')} (gap {_f(j['gap_own_stroke_db'], '.2f')})",
-                          f"{_f(j['bound_stroke_limit_db'], '.2f')} (gap {_f(j['gap_stroke_limit_db'], '.2f')})",
-                          f"{_mm(j['peak_stroke_m'])} / {_mm(j['stroke_limit_m'])}",
-                          _f(None if j["cavitation_margin_pa"] is None else j["cavitation_margin_pa"] / 1e3, ".3g"),
-                          "; ".join(j["violations"]) or "none"])
-        if jrows:
-            t0 = res["settings"]["torque_nm"]
-            S.append(("p", f"How the controllers are judged (design band, all transmitted forces, per {t0:g} N m; "
-                           f"amplification over {lo:g}-{hi:g} Hz, + = more force than passive): the least-squares "
-                           "bound is the per-frequency optimum with the design's own peak stroke, and with the "
-                           "actuator's stroke limit; the gap is the bound minus the design's reduction."))
-            S.append(("table", (["design", "worst amplification (dB)", "bound at own stroke (dB)",
-                                 "bound at stroke limit (dB)", "peak stroke / limit (mm)",
-                                 "cavitation margin (kPa)", "violations"], jrows)))
-    if "forces_active.png" in files:
-        S.append(("img", ("forces_active.png", "Transmitted force: passive vs active (dB re 1 N^2)")))
-    if "stroke.png" in files:
-        S.append(("img", ("stroke.png", "Actuator stroke")))
+    if "active_control.png" in files:
+        S.append(("img", ("active_control.png", f"Active control on one objective, {lo:g}-{hi:g} Hz shaded: force "
+                                                "(root-sum-square of the objective's forces), against passive, and "
+                                                "actuator stroke against its limit")))
+
+
+def _orders(S, res, files):
+    e = res["engine_orders"]
+    S.append(("h2", "Engine orders"))
+    rpm = e["rpm"]
+    orders = ", ".join(f"{o['order']:g}" for o in e["orders"])
+    S.append(("p", f"Excitation: {e['engine']['name']} ({e['engine']['description']}; docs/theory.md#engine-orders), "
+                   f"orders {orders}, "
+                   f"{rpm[0]:.0f}-{rpm[-1]:.0f} rpm at steady "
+                   f"speeds; force: the root-sum-square of {', '.join(e['objective'])} at the order frequency. Lines: "
+                   + ", ".join(e["orders"][0]["lines"]) + ". A controller is closed at each order frequency; "
+                   "designed for its band, it may amplify outside it."))
+    for n in e["notes"]:
+        S.append(("p", "Note: " + n))
+    idx = [min(range(len(rpm)), key=lambda i, v=v: abs(rpm[i] - v)) for v in e["table_rpm"]]
+    for o in e["orders"]:
+        names = list(o["lines"])
+        head = ["rpm", "f (Hz)", "torque (N m)"] + [f"{n} (N)" if n == "passive" else f"{n} (N, dB)" for n in names]
+        conv = o["convergence_cycles"] if o["convergence_cycles"] else None
+        if conv:
+            head.append("FxLMS convergence (cycles, s)")
+        rows = []
+        for i in idx:
+            p = o["lines"]["passive"]["cost_n2"][i]
+            row = [f"{rpm[i]:.0f}", f"{o['f_hz'][i]:.4g}", f"{o['torque_nm'][i]:.4g}"]
+            for n in names:
+                c = o["lines"][n]["cost_n2"][i]
+                row.append(f"{c ** 0.5:.3g}" if n == "passive" else
+                           f"{c ** 0.5:.3g} ({_f(None if not c else 10 * _log10(p / c), '+.1f')})")
+            if conv:
+                cyc = conv[i]
+                row.append("never" if cyc is None else f"{cyc:.0f} ({o['convergence_s'][i]:.3g} s)")
+            rows.append(row)
+        S.append(("p", f"Order {o['order']:g}: force per line at a few speeds (in brackets the reduction against "
+                       "passive, dB; + = less force)."))
+        S.append(("table", (head, rows)))
+        bad = [f"{n}: {'; '.join(v['violations'])}" for n, v in o["lines"].items() if v["violations"]]
+        S.append(("p", f"Order {o['order']:g}, actuator limits over {rpm[0]:.0f}-{rpm[-1]:.0f} rpm: "
+                       + ("; ".join(bad) if bad else "every line within the limits") + "."))
+    if "engine_orders.png" in files:
+        S.append(("img", ("engine_orders.png", "Force and actuator stroke against engine speed per order; FxLMS "
+                                               "convergence in order cycles and seconds")))
+
+
+def _log10(x):
+    import math
+
+    return math.log10(x)
 
 
 def build_sections(res, files):
@@ -308,8 +396,9 @@ def build_sections(res, files):
     S.append(("p", f"System file `{sysd['file']}`{shipped}; {sysd['n_mounts']} mounts ({', '.join(sysd['mounts'])}); "
                    f"powertrain {sysd['mass_kg']:g} kg; active inputs: {', '.join(sysd['active_inputs']) or 'none'}; "
                    f"plant states: {sysd['plant_states'] if sysd['plant_states'] is not None else 'not realizable'}. "
-                   f"Torque amplitude {st['torque_nm']:g} N m; active-control band {st['band_hz'][0]:g}-"
-                   f"{st['band_hz'][1]:g} Hz. activemount {res['activemount_version']}, run {res['run_id']}."))
+                   f"Torque amplitude {st['torque_nm']:g} N m; band {st['band_hz'][0]:g}-{st['band_hz'][1]:g} Hz "
+                   f"({_BAND_SOURCE[st['band_source']]}). activemount {res['activemount_version']}, run "
+                   f"{res['run_id']}."))
     _mounts(S, res)
     _static(S, res)
     _requirements(S, res)
@@ -317,6 +406,7 @@ def build_sections(res, files):
     _decoupling(S, res, files)
     _passive(S, res, files)
     _active(S, res, files)
+    _orders(S, res, files)
     return S
 
 

@@ -3,11 +3,23 @@
 :func:`run_study` runs, on one system file, the mounts table and their static
 deflection, the eigensolutions (real and complex) with notes on what they
 show, the requirement checks, the decoupling metrics, the transmitted-force
-FRFs by both methods, the sinusoidal active-input optimum and the controller
-designs, and writes to a folder ``report.md``, a self-contained
+FRFs by both methods, the controller designs, the active-control comparison
+and the engine orders, and writes to a folder ``report.md``, a self-contained
 ``report.html``, the plots (PNG) and ``results.json`` (schema:
-``activemount/data/study_results.schema.json``), which keeps the spectra the
-plots show.
+``activemount/data/study_results.schema.json``), which keeps the spectra and
+curves the plots show.
+
+Active control is compared on one objective and one band for every line
+(:func:`activemount.comparison.compare_active_control`): the objective is the
+force outputs the applied designs minimise (every transmitted force for the
+generic designs), the band ``band_hz`` if given, else the band the designs
+share.  Lines: the least-squares bound within the actuator's limits (which is
+the sinusoidal optimum within them) and each distinct controller (identical
+ones merged, and said so).  Engine orders
+(:func:`activemount.comparison.compare_engine_orders`): the representative
+inline four (:func:`activemount.engine.inline_four`) over
+:data:`DEFAULT_RPM`, per order passive, the bound, the converged filtered-x LMS
+with its convergence in cycles, and each controller.
 
 The folder is written atomically: into a temporary folder beside it, renamed
 into place when complete, under a lock that a second study of the same folder
@@ -18,11 +30,13 @@ SHA-256 and the run's id.
 Controllers: :data:`DEFAULT_DESIGNS_RULE` (shipped designs that fit the
 system's signals, synthesised again on its plant); design files given with
 ``designs=`` are applied to the system studied in the same way, or refused
-with an error naming the missing signal.
+with an error naming the missing signal.  Each distinct design content is
+synthesised once (:data:`DESIGN_CACHE_SIZE` kept per process).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import errno
 import hashlib
 import json
@@ -48,12 +62,18 @@ from .validation import check
 
 __all__ = ["run_study", "StudyResult", "StudySettings", "Progress", "StudyOutputError", "designs_for",
            "design_problems", "default_design_specs", "DEFAULT_DESIGNS_RULE", "DEFAULT_STATIC_TORQUE_NM",
-           "SCHEMA_PATH", "SCHEMA_VERSION"]
+           "DEFAULT_BAND_HZ", "DEFAULT_RPM", "DESIGN_CACHE_SIZE", "SCHEMA_PATH", "SCHEMA_VERSION"]
 
 #: JSON schema of ``results.json``.
 SCHEMA_PATH = Path(__file__).resolve().parent / "data" / "study_results.schema.json"
 #: Version of the ``results.json`` layout (the schema's ``schema_version``).
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
+#: Band (Hz) of the active-control comparison when none is given and the designs do not share one.
+DEFAULT_BAND_HZ = (5.0, 50.0)
+#: Engine speeds of the engine-order section: lowest and highest (rpm) and the number of speeds.
+DEFAULT_RPM = (600.0, 6000.0, 109)
+#: Designs kept by content in this process (:func:`_synthesise`), at most this many.
+DESIGN_CACHE_SIZE = 16
 #: Static reaction torque (N m) of the static-deflection load cases when neither the study nor the
 #: requirements give one: the load case of the shipped layout-optimisation files.
 DEFAULT_STATIC_TORQUE_NM = 150.0
@@ -113,14 +133,19 @@ class StudySettings:
 
     torque_nm: float = 100.0
     """Engine torque amplitude of the force spectra, N m."""
-    band_hz: tuple = (5.0, 50.0)
-    """Band of the active-control figures, Hz."""
+    band_hz: tuple = DEFAULT_BAND_HZ
+    """The band of every active-control line and of the in-band figures, Hz."""
     f_max_hz: float = 200.0
     """Top of the passive FRF and decoupling grid, Hz."""
     static_torque_nm: float = DEFAULT_STATIC_TORQUE_NM
     """Static reaction torque of the static-deflection load cases, N m."""
     gravity: tuple = STANDARD_GRAVITY
     """Gravitational acceleration, m/s^2, reference frame."""
+    band_source: str = "default"
+    """Where :attr:`band_hz` came from: ``"given"`` (``band_hz=``, ``--band-hz``), ``"designs"`` (the band
+    the applied designs share) or ``"default"`` (:data:`DEFAULT_BAND_HZ`)."""
+    rpm: tuple = DEFAULT_RPM
+    """Engine speeds of the engine-order section: ``(lowest, highest, points)``, rpm."""
 
     def __post_init__(self):
         where = "run_study"
@@ -135,10 +160,15 @@ class StudySettings:
                                                                  shape=(), where=where)))
         object.__setattr__(self, "gravity", tuple(float(v) for v in check("gravity", self.gravity, shape=(3,),
                                                                           where=where)))
+        if self.band_source not in ("given", "designs", "default"):
+            raise ParameterError(f"{where}: band_source = {self.band_source!r} must be 'given', 'designs' or "
+                                 "'default'")
 
     def to_dict(self):
-        return json_safe(dict(torque_nm=self.torque_nm, band_hz=list(self.band_hz), f_max_hz=self.f_max_hz,
-                              static_torque_nm=self.static_torque_nm, gravity=list(self.gravity)))
+        """JSON data of the settings."""
+        return json_safe(dict(torque_nm=self.torque_nm, band_hz=list(self.band_hz), band_source=self.band_source,
+                              f_max_hz=self.f_max_hz, static_torque_nm=self.static_torque_nm,
+                              gravity=list(self.gravity), rpm=list(self.rpm)))
 
 
 @dataclass
@@ -311,24 +341,98 @@ def _plan_designs(system, system_path, design_files):
     return _DesignPlan(source, designs, notes)
 
 
-def _synthesise(plan, system, band):
-    """Every planned controller synthesised on ``system``'s plant, with ``system`` as the device it is judged on."""
+def _objective_and_band(system, plan, band_hz):
+    """The comparison's objective (force outputs), band and where each came from (said in the report)."""
+    from .active_input import force_outputs
+
+    forces = force_outputs(system)
+    notes = []
+    if plan.source in ("files", "shipped"):
+        sets = [[z for z in d.signals["z"] if z in forces] for d in plan.designs]
+        objective = [f for f in forces if any(f in zs for zs in sets)]
+        if not objective:
+            objective, how = forces, "every transmitted force (the designs minimise none)"
+        elif all(set(zs) == set(objective) for zs in sets):
+            how = "the force outputs the designs minimise"
+        else:
+            how = "the force outputs any of the designs minimises"
+            notes.append("the designs minimise different forces (" + "; ".join(
+                f"{d.name}: {', '.join(zs)}" for d, zs in zip(plan.designs, sets)) + "): every line is judged on "
+                "all of them")
+        bands = {tuple(d.band_hz) for d in plan.designs if d.band_hz}
+    else:
+        objective = forces
+        how = ("every transmitted force (the generic designs' objective)" if plan.source == "generic" else
+               "every transmitted force")
+        bands = set()
+    if band_hz is not None:
+        band, source = band_hz, "given"
+    elif len(bands) == 1:
+        band, source = next(iter(bands)), "designs"
+    else:
+        band, source = DEFAULT_BAND_HZ, "default"
+        if len(bands) > 1:
+            notes.append("the designs' bands differ (" + ", ".join(f"{lo:g}-{hi:g} Hz" for lo, hi in sorted(bands))
+                         + f"): the comparison uses the default band {band[0]:g}-{band[1]:g} Hz")
+    return objective, how, band, source, notes
+
+
+_DESIGN_CACHE = {}
+
+
+def _content_key(gp, objective, method, options, band):
+    """Digest of what a synthesis depends on: the generalized plant's matrices, scalings and signal names, the
+    objective, route, solver options and band (never the design's name or file)."""
+    h = hashlib.sha256()
+    for M in (gp.P.A, gp.P.B, gp.P.C, gp.P.D, gp.state_scale, gp.u_scale, gp.y_scale):
+        a = np.ascontiguousarray(np.asarray(M, dtype=float))
+        h.update(repr(a.shape).encode())
+        h.update(a.tobytes())
+    labels = (list(gp.P.input_labels), list(gp.P.output_labels), gp.nmeas, gp.ncon)
+    h.update(repr((labels, objective, method, sorted((k, repr(v)) for k, v in options.items()),
+                   None if band is None else tuple(float(b) for b in band))).encode())
+    return h.hexdigest()
+
+
+def _synthesise(plan, system, band, device):
+    """Every planned controller synthesised on ``system``'s plant, each distinct design content once.
+
+    Returns ``(results, same_content)``: one :class:`DesignResult` per planned
+    design (named as its design, ``system`` attached as the device it is judged
+    on) and, per design, the index of the first design with the same content
+    (its own index when it is the first).  A design whose content (generalized
+    plant, objective, route, options, band) was synthesised before, in this
+    study or an earlier one of this process, is not synthesised again.
+    """
     from . import synthesis as syn
-    from .synthesis.device import SystemDevice
     from .synthesis.lqg import lqg  # the function: syn.lqg is the submodule once it has been imported
 
-    device = SystemDevice(system)
+    jobs = []
     if plan.source == "generic":
         plant = system.plant()
-        out = []
+        fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": lqg}
         for name, objective, kw in default_design_specs(system, band):
             gp = syn.generalized_plant(plant, **kw)
-            fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": lqg}[objective]
-            res = fn(gp, name=name, band_hz=tuple(band))
-            res.device = device
-            out.append(res)
-        return out
-    return [d.run(plant=system.plant(**d.plant_options), device=device) for d in plan.designs]
+            jobs.append((name, _content_key(gp, objective, "auto", {}, band),
+                         lambda gp=gp, f=fn[objective], name=name: f(gp, name=name, band_hz=tuple(band))))
+    else:
+        for d in plan.designs:
+            plant = system.plant(**d.plant_options)
+            gp = d.generalized_plant(plant)
+            jobs.append((d.name, _content_key(gp, d.objective, d.method, d.options, d.band_hz),
+                         lambda d=d, plant=plant: d.run(plant=plant, device=device)))
+    out, first = [], {}
+    same = []
+    for name, key, run in jobs:
+        res = _DESIGN_CACHE.get(key)
+        if res is None:
+            res = run()
+            _DESIGN_CACHE[key] = res
+            while len(_DESIGN_CACHE) > DESIGN_CACHE_SIZE:
+                _DESIGN_CACHE.pop(next(iter(_DESIGN_CACHE)))
+        same.append(first.setdefault(key, len(out)))
+        out.append(dataclasses.replace(res, name=name, device=device))
+    return out, same
 
 
 def _identical_controllers(designs, f_hz, rtol=1e-6):
@@ -342,7 +446,8 @@ def _identical_controllers(designs, f_hz, rtol=1e-6):
             continue
         same, diff = [], 0.0
         for j in range(i + 1, len(designs)):
-            if j in taken or resp[j].shape != resp[i].shape or designs[j].generalized_plant.u != d.generalized_plant.u:
+            if j in taken or resp[j].shape != resp[i].shape or designs[j].generalized_plant.u != d.generalized_plant.u \
+                    or list(designs[j].controller.input_labels) != list(d.controller.input_labels):
                 continue
             rel = float(np.max(np.abs(resp[j] - resp[i])) / max(np.max(np.abs(resp[i])), 1e-300))
             if rel <= rtol:
@@ -559,7 +664,8 @@ def _exchange(a, b):
 
 # ------------------------------------------------------------------ the study, step by step
 STEPS = ["load system", "mounts and static deflection", "real modes", "complex modes", "requirements and notes",
-         "decoupling", "FRFs (two methods)", "sinusoidal optimum", "controller designs", "plots", "report"]
+         "decoupling", "FRFs (two methods)", "controller designs", "active control", "engine orders", "plots",
+         "report"]
 
 
 @dataclass
@@ -572,6 +678,9 @@ class _Plan:
     requirements: object
     designs: _DesignPlan
     folder: _OutputFolder
+    objective: list
+    objective_how: str
+    notes: list
     description: str = ""
 
 
@@ -587,13 +696,16 @@ def _plan(system, out_dir, *, torque_nm, band_hz, f_max_hz, static_torque_nm, re
         static_torque_nm = req.static.torque_nm if req is not None and req.static is not None else \
             DEFAULT_STATIC_TORQUE_NM
     gravity = req.static.gravity if req is not None and req.static is not None else STANDARD_GRAVITY
-    settings = StudySettings(torque_nm=torque_nm, band_hz=band_hz, f_max_hz=f_max_hz,
-                             static_torque_nm=static_torque_nm, gravity=gravity)
+    if band_hz is not None:
+        band_hz = check("band_hz", band_hz, shape=(2,), positive=True, increasing=True, where="run_study")
     plan = _plan_designs(sysobj, path, [Path(d) for d in designs] if designs is not None else None)
+    objective, how, band, band_source, notes = _objective_and_band(sysobj, plan, band_hz)
+    settings = StudySettings(torque_nm=torque_nm, band_hz=band, f_max_hz=f_max_hz,
+                             static_torque_nm=static_torque_nm, gravity=gravity, band_source=band_source)
     folder = _OutputFolder(out_dir)
     folder.check()
     return _Plan(path=Path(path), system=sysobj, settings=settings, requirements=req, designs=plan, folder=folder,
-                 description=data.get("description", ""))
+                 objective=objective, objective_how=how, notes=notes, description=data.get("description", ""))
 
 
 def _system_info(plan):
@@ -656,61 +768,21 @@ def _decoupling_section(cplx, dec, band):
         response_tra_share_percent_min_in_band=float(np.min(dec.tra_share[inband])), response=dec.to_dict()))
 
 
-def _sinusoidal_section(sin, free):
-    """The optimum within the actuator limits, with the unconstrained optimum for reference."""
-    if sin is None:
-        return None
-    d = sin.to_dict()
-    d.update(max_stroke_mm=float(sin.X_A.max() * 1e3), cost_passive_n2=json_safe(sin.cost_passive),
-             cost_active_n2=json_safe(sin.cost_active),
-             stroke_limit_m={lim.input: lim.stroke_m for lim in sin.limits},
-             unconstrained=json_safe(dict(reduction_db_band=free.reduction_db_band,
-                                          max_stroke_mm=float(free.X_A.max() * 1e3),
-                                          violations=list(free.check.violations))))
-    return json_safe(d)
-
-
-def _controller_entries(designs, evals, groups, fb, forces, band, T0):
+def _controller_entries(designs, groups, same_content):
+    """The synthesis facts of each distinct controller (the judging figures are in the active-control lines)."""
     out = []
     for i, same, diff in groups:
-        d, ev = designs[i], evals[i]
-        e_ol = np.sum(np.abs(ev.open_loop[:, 0, :]) ** 2)
-        e_cl = np.sum(np.abs(ev.closed_loop[:, 0, :]) ** 2)
-        dband = tuple(d.band_hz) if d.band_hz else band
-        evd = d.evaluate(f_hz=np.linspace(*dband, 181), outputs=forces, inputs=["T"], bands_hz=[dband],
-                         input_amplitude={"T": T0})
-        red_design = 10 * np.log10(np.sum(np.abs(evd.open_loop) ** 2) / np.sum(np.abs(evd.closed_loop) ** 2))
+        d = designs[i]
         entry = d.to_dict(evaluation=False)
-        entry.update(
-            design_band_hz=list(dband), reduction_db_band=float(10 * np.log10(e_ol / e_cl)),
-            reduction_db_design_band=float(red_design), actuator_peak_m=float(np.max(np.abs(ev.actuator))),
-            same_as=[designs[j].name for j in same], same_max_rel_difference=diff if same else None,
-            spectra=dict(f_hz=fb, cost_closed_loop_n2=np.sum(np.abs(ev.closed_loop[:, 0, :]) ** 2, axis=0),
-                         stroke_m={u: np.abs(ev.actuator[k, 0, :]) for k, u in enumerate(ev.controls)}),
-            judging=_judging(evd.to_dict(), dband))
+        entry.update(design_band_hz=None if d.band_hz is None else list(d.band_hz),
+                     same_as=[designs[j].name for j in same], same_max_rel_difference=diff if same else None,
+                     same_content=[designs[j].name for j in same if same_content[j] == same_content[i]])
         out.append(json_safe(entry))
     return out
 
 
-def _judging(ev, band):
-    """The judging figures (``docs/theory.md#judging``) of a design-band evaluation's ``to_dict()``."""
-    key = f"{band[0]:g}-{band[1]:g} Hz"
-    bd = ev["bounds"].get(key) or {}
-    u = next(iter(ev["peak_stroke_m"]), None)
-    act = (ev["actuators"] or {}).get(u) or {}
-    amp = ev["amplification"]
-    return json_safe(dict(
-        worst_amplification_db=amp["worst_db"], worst_amplification_hz=amp["worst_hz"],
-        amplification_band_hz=amp["band_hz"], bound_own_stroke_db=bd.get("own_stroke_db"),
-        gap_own_stroke_db=bd.get("gap_own_db"), bound_stroke_limit_db=bd.get("limit_db"),
-        gap_stroke_limit_db=bd.get("gap_limit_db"), peak_stroke_m=ev["peak_stroke_m"].get(u),
-        stroke_limit_m=ev["stroke_limit_m"].get(u), cavitation_margin_pa=act.get("cavitation_margin_pa"),
-        violations=ev["violations"]))
-
-
 def _compute(plan, prog):
     """Every analysis of the study: ``(results dict, objects for the plots)``."""
-    from .active_input import optimal_sinusoidal_input
     from .assessment import (
         check_requirements,
         frequency_shift_notes,
@@ -718,6 +790,8 @@ def _compute(plan, prog):
         negative_energy_notes,
         static_deflection,
     )
+    from .comparison import compare_active_control, compare_engine_orders
+    from .engine import inline_four
 
     s, st = plan.system, plan.settings
     band, T0 = st.band_hz, st.torque_nm
@@ -753,54 +827,59 @@ def _compute(plan, prog):
     forces, H_direct, H_ss, agree = _passive_spectra(s, f, T0)
     res["frf"] = _frf_section(s, f, forces, H_direct, H_ss, agree)
 
-    prog.step("sinusoidal optimum")
-    fb = np.linspace(band[0], band[1], 181)
-    sin = free = None
-    if s.active_inputs:
-        # within the actuator limits (stroke, peak force, cavitation); the unconstrained optimum for reference
-        sin = optimal_sinusoidal_input(s, fb, torque_nm=T0, static_torque_nm=st.static_torque_nm)
-        free = optimal_sinusoidal_input(s, fb, torque_nm=T0, limits=None, static_torque_nm=st.static_torque_nm)
-    res["sinusoidal_optimum"] = _sinusoidal_section(sin, free)
-
     prog.step("controller designs")
-    designs = _synthesise(plan.designs, s, band) if plan.designs.source != "none" else []
-    evals = [d.evaluate(f_hz=fb, outputs=forces, inputs=["T"], bands_hz=[band], input_amplitude={"T": T0})
-             for d in designs]
+    device = None
+    if s.active_inputs:
+        from .synthesis.device import SystemDevice
+
+        device = SystemDevice(s, static_torque_nm=st.static_torque_nm)  # one device: limits and bounds shared
+    designs, same_content = _synthesise(plan.designs, s, band, device) if plan.designs.source != "none" else \
+        ([], [])
     groups = _identical_controllers(designs, np.geomspace(0.5, 500.0, 300)) if designs else []
+    kept = [designs[i] for i, _, _ in groups]
+    labels = [designs[i].name for i, _, _ in groups]
+    merged = [[designs[j].name for j in same] for _, same, _ in groups]
     res["designs"] = dict(rule=DEFAULT_DESIGNS_RULE, source=plan.designs.source, notes=plan.designs.notes)
-    res["controllers"] = _controller_entries(designs, evals, groups, fb, forces, band, T0)
-    objects = dict(real=real, cplx=cplx, dec=dec, f=f, H_direct=H_direct, H_ss=H_ss, fb=fb, sin=sin,
-                   designs=designs, evals=evals, groups=groups)
+    res["controllers"] = _controller_entries(designs, groups, same_content)
+
+    prog.step("active control")
+    active = None
+    if s.active_inputs:
+        active = compare_active_control(s, kept, objective=plan.objective, band_hz=band, torque_nm=T0,
+                                        static_torque_nm=st.static_torque_nm, labels=labels, same_as=merged,
+                                        device=device)
+        res["active_control"] = dict(active.to_dict(), objective_how=plan.objective_how,
+                                     band_source=st.band_source, notes=plan.notes + active.notes)
+    else:
+        res["active_control"] = None
+
+    prog.step("engine orders")
+    lo, hi, n = st.rpm
+    orders = compare_engine_orders(s, inline_four(), np.linspace(lo, hi, int(n)), kept, objective=plan.objective,
+                                   labels=labels, static_torque_nm=st.static_torque_nm)
+    res["engine_orders"] = orders.to_dict()
+    objects = dict(real=real, cplx=cplx, dec=dec, f=f, H_direct=H_direct, H_ss=H_ss, designs=designs,
+                   active=active, orders=orders)
     return res, objects
 
 
 def _figures(plan, o):
-    from .plotting.study import plot_active_forces, plot_passive_forces, plot_stroke
+    from .plotting.study import plot_active_comparison, plot_engine_order_comparison, plot_passive_forces
 
     s, T0 = plan.system, plan.settings.torque_nm
     figs = {"ked": o["cplx"].plot("heatmap"), "decoupling": o["dec"].plot(),
-            "forces_passive": plot_passive_forces(s, o["f"], o["H_direct"], o["H_ss"], T0)}
-    if s.active_inputs:
-        kept = [i for i, _, _ in o["groups"]]
-        designs = [o["designs"][i] for i in kept]
-        evals = [o["evals"][i] for i in kept]
-        labels = [_label(o["designs"], i, same) for i, same, _ in o["groups"]]
-        figs["forces_active"] = plot_active_forces(o["fb"], o["sin"], designs, evals, T0, labels=labels)
-        figs["stroke"] = plot_stroke(o["fb"], o["sin"], designs, evals, labels=labels)
+            "forces_passive": plot_passive_forces(s, o["f"], o["H_direct"], o["H_ss"], T0),
+            "engine_orders": plot_engine_order_comparison(o["orders"])}
+    if o["active"] is not None:
+        figs["active_control"] = plot_active_comparison(o["active"])
     return figs
-
-
-def _label(designs, i, same):
-    d = designs[i]
-    text = f"{d.name} ({d.objective}, {d.method})"
-    return text + "".join(f" = {designs[j].name}" for j in same)
 
 
 def _sha256(path):
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band_hz=(5.0, 50.0), designs=None,
+def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band_hz=None, designs=None,
               requirements=None, static_torque_nm=None, quiet=False, progress=None, f_max_hz=200.0):
     """Run the whole study of one mounting system and write its report.
 
@@ -814,8 +893,10 @@ def run_study(system=None, out_dir="activemount-study", *, torque_nm=100.0, band
         that holds a previous study (replaced when the new one is complete).
     torque_nm : float
         Engine torque amplitude (N m) of the force spectra.
-    band_hz : (float, float)
-        Band of the active-control figures (Hz).
+    band_hz : (float, float), optional
+        The band (Hz) of every active-control line and of the in-band
+        figures; default the band the applied designs share, else
+        :data:`DEFAULT_BAND_HZ`.  The report says which.
     designs : list of path, optional
         Design files: each is applied to ``system`` (its weights and signals,
         the controller synthesised on ``system``'s plant).  Default:

@@ -33,6 +33,7 @@ LAYERS = {
     "activemount.sweep": 3,
     "activemount.active_input": 3,
     "activemount.assessment": 3,
+    "activemount.comparison": 3,
     "activemount.sdof": 3,
     "activemount.reproductions": 3,
     "activemount.feedforward": 3,

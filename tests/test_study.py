@@ -17,8 +17,9 @@ from activemount.study import SCHEMA_PATH, run_study
 from helpers import BAD, REPO, run_cli
 
 PROMISED = {"report.md", "report.html", "results.json", "ked.png", "decoupling.png", "forces_passive.png",
-            "forces_active.png", "stroke.png"}
+            "active_control.png", "engine_orders.png"}
 DEFAULT = REPO / "systems" / "powertrain_1active_3passive.toml"
+FOUR = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq"]  # the shipped designs' force outputs
 
 
 @pytest.fixture(scope="module")
@@ -56,16 +57,63 @@ def test_results_validate_against_schema(default_study):
     assert set(schema["required"]) == set(data) == set(schema["properties"]), "schema and results.json in step"
 
 
+def _lines(r):
+    return {ln["name"]: ln for ln in r["active_control"]["lines"]}
+
+
 def test_results_are_the_physics(default_study):
     r = default_study.results
     system = am.load_system(DEFAULT)
     np.testing.assert_allclose([m["natural_frequency_hz"] for m in r["modes"]["complex"]["modes"]],
                                system.modes().natural_frequency_hz, rtol=1e-12)
     assert r["frf"]["max_rel_difference_statespace_vs_direct"] < 1e-6
-    assert r["sinusoidal_optimum"]["reduction_db_band"] > 0
     assert r["controllers"], "the default system has controller designs"
     for c in r["controllers"]:
         assert c["stable"] and c["achieved_norm"] > 0
+    a = r["active_control"]
+    # one objective and one band for every line: the shipped designs' four forces over their 15-50 Hz
+    assert a["objective"] == FOUR and a["band_hz"] == [15.0, 50.0] and a["band_source"] == "designs"
+    assert [ln["kind"] for ln in a["lines"]][:2] == ["passive", "bound"]
+    bound = _lines(r)["bound within the limits"]
+    for ln in a["lines"]:
+        if ln["kind"] == "controller":
+            # a controller within the limits is one feasible input at each frequency: never beyond the bound
+            assert ln["violations"] == [] and ln["reduction_db"] < bound["reduction_db"]
+            assert ln["peak_stroke_m"]["engine_u"] <= ln["stroke_limit_m"]["engine_u"]
+            assert ln["cavitation_margin_pa"]["engine_u"] > 0
+
+
+def _band_reduction(system, K, objective, band, T0):
+    """Band reduction of a controller from control.interconnect (independent of the study's evaluation)."""
+    import control
+
+    loop = control.interconnect([system.plant(), K], inplist=["T"], outlist=objective, inputs=["T"],
+                                outputs=objective, check_unused=False)
+    f = np.linspace(band[0], band[1], 801)
+    Hcl = np.asarray(loop(2j * np.pi * f)).reshape(len(objective), f.size) * T0
+    Hol = np.asarray(system.frf(f, outputs=objective, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
+    return 10 * np.log10(np.sum(np.abs(Hol) ** 2) / np.sum(np.abs(Hcl) ** 2))
+
+
+def test_active_control_lines_against_independent_computations(default_study):
+    r = default_study.results
+    a = r["active_control"]
+    system = am.load_system(DEFAULT)
+    T0, band = a["torque_nm"], tuple(a["band_hz"])
+    lines = _lines(r)
+    # the bound: the least-squares optimum within the device limits, which is the sinusoidal optimum
+    f = np.linspace(*band, 801)
+    ref = am.optimal_sinusoidal_input(system, f, objective=FOUR, torque_nm=T0,
+                                      static_torque_nm=r["settings"]["static_torque_nm"])
+    assert lines["bound within the limits"]["reduction_db"] == pytest.approx(ref.reduction_db_band, abs=1e-9)
+    assert a["unconstrained"]["reduction_db"] > ref.reduction_db_band  # the limits cost something here
+    assert a["unconstrained"]["violations"], "the unconstrained optimum breaks the stroke limit: said in words"
+    # every feedback controller's band reduction from its own interconnection with the plant
+    for d in default_study.design_results:
+        if "T" in d.controller.input_labels:
+            continue  # the 2-DOF controller measures the torque, a plant input: checked in test_feedforward
+        assert lines[d.name]["reduction_db"] == pytest.approx(_band_reduction(system, d.controller, FOUR, band, T0),
+                                                              abs=2e-3), d.name
 
 
 def test_results_keep_the_spectra_the_plots_show(default_study):
@@ -80,21 +128,156 @@ def test_results_keep_the_spectra_the_plots_show(default_study):
     np.testing.assert_allclose(sp["per_mount_rss_direct_n"]["engine"], rss, rtol=1e-12)
     dec = system.decoupling(f)
     np.testing.assert_allclose(r["decoupling"]["response"]["tra_share_percent"], dec.tra_share, rtol=1e-10)
-    for c in r["controllers"]:
-        assert len(c["spectra"]["cost_closed_loop_n2"]) == len(c["spectra"]["f_hz"]) == 181
-        assert set(c["spectra"]["stroke_m"]) == {"engine_u"}
+    # the active-control figure's curves: passive from the plant, each controller's ratio to it, strokes
+    a = r["active_control"]
+    T0 = a["torque_nm"]
+    passive = a["lines"][0]["spectra"]
+    fw = np.array(passive["f_hz"])
+    Hp = np.asarray(system.frf(fw, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
+    np.testing.assert_allclose(passive["cost_n2"], np.sum(np.abs(Hp) ** 2, axis=0), rtol=1e-10)
+    for ln in a["lines"][1:]:
+        sp = ln["spectra"]
+        assert len(sp["cost_n2"]) == len(sp["f_hz"]) and set(sp["stroke_m"]) == {"engine_u"}
+        assert np.max(sp["stroke_m"]["engine_u"]) <= ln["peak_stroke_m"]["engine_u"] * (1 + 1e-3)
+        if ln["kind"] == "controller":
+            np.testing.assert_allclose(sp["amplification_db"],
+                                       10 * np.log10(np.array(sp["cost_n2"]) / np.array(passive["cost_n2"])),
+                                       atol=1e-9)
+            # the judged worst amplification (refined grid) is at least what the plotted grid shows
+            assert ln["worst_amplification_db"] >= np.max(sp["amplification_db"]) - 1e-9
+
+
+def test_engine_orders_follow_the_engine_and_the_plant(default_study):
+    import control
+
+    r = default_study.results
+    e = r["engine_orders"]
+    system = am.load_system(DEFAULT)
+    engine = am.engine.inline_four()
+    rpm = np.array(e["rpm"])
+    assert rpm[0] == 600.0 and rpm[-1] == 6000.0 and e["objective"] == FOUR
+    for o in e["orders"]:
+        f = o["order"] * rpm / 60
+        H = np.asarray(system.frf(f, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :]
+        H = H * engine.amplitude_nm(o["order"], rpm)
+        np.testing.assert_allclose(o["lines"]["passive"]["cost_n2"], np.sum(np.abs(H) ** 2, axis=0), rtol=1e-9)
+        bound = np.array(o["lines"]["bound within the limits"]["cost_n2"])
+        # the converged FxLMS (stroke projected) is the stroke-limited bound; here no other limit binds
+        np.testing.assert_allclose(o["lines"]["FxLMS (converged)"]["cost_n2"], bound, rtol=1e-6)
+        for name, ln in o["lines"].items():
+            assert np.all(np.array(ln["cost_n2"]) >= bound * (1 - 1e-9)), name  # nothing beats the bound
+        cyc = np.array(o["convergence_cycles"], float)
+        assert np.all(np.isfinite(cyc)) and np.all(cyc >= 0)
+    # a controller closed at the order frequency: the same forces as its loop from control.interconnect
+    d = next(d for d in default_study.design_results if d.name == "powertrain H-infinity")
+    loop = control.interconnect([system.plant(), d.controller], inplist=["T"], outlist=FOUR, inputs=["T"],
+                                outputs=FOUR, check_unused=False)
+    f = 2.0 * rpm / 60
+    Hcl = np.asarray(loop(2j * np.pi * f)).reshape(4, f.size) * engine.amplitude_nm(2.0, rpm)
+    np.testing.assert_allclose(e["orders"][0]["lines"]["powertrain H-infinity"]["cost_n2"],
+                               np.sum(np.abs(Hcl) ** 2, axis=0), rtol=1e-6)
+
+
+def test_figures_draw_every_line_they_name_inside_their_axes(default_study):
+    # legends name only lines drawn, no two lines share a style, and no axis hides a curve
+    import matplotlib.pyplot as plt
+
+    from activemount.comparison import compare_active_control, compare_engine_orders
+
+    system = am.load_system(DEFAULT)
+    designs = default_study.design_results
+    active = compare_active_control(system, designs, objective=FOUR, band_hz=(15.0, 50.0), static_torque_nm=150.0)
+    orders = compare_engine_orders(system, am.engine.inline_four(), np.linspace(600, 6000, 28), designs,
+                                   objective=FOUR, static_torque_nm=150.0)
+    for fig, names in ((active.plot(), [ln.name for ln in active.lines]),
+                       (orders.plot(), list(orders.orders[0]["lines"]))):
+        axes = fig.axes
+        handles, labels = axes[0].get_legend_handles_labels()
+        if not labels:
+            handles, labels = fig.legends[0].legend_handles, [t.get_text() for t in fig.legends[0].get_texts()]
+        assert [lab.split(" (= ")[0] for lab in labels] == names
+        styles = [(h.get_color(), str(h.get_linestyle()), h.get_linewidth()) for h in handles]
+        assert len(set(styles)) == len(styles), "two lines look the same"
+        for ax in axes:
+            lo, hi = ax.get_ylim()
+            for line in ax.get_lines():
+                y = np.asarray(line.get_ydata(), float)
+                y = y[np.isfinite(y)]
+                if y.size:
+                    assert lo <= y.min() + 1e-9 * abs(y.min()) and y.max() <= hi + 1e-9 * abs(y.max()), ax.get_ylabel()
+        plt.close(fig)
 
 
 def test_distinct_controllers_are_kept_apart(default_study):
-    # The retuned H2 and LQG designs have different weights: different controllers, one row each.
+    # The retuned H2 and LQG designs have different weights: different controllers, one row and one line each.
     r = default_study.results
     assert len(default_study.design_results) == len(r["controllers"]) == 4
     assert all(c["same_as"] == [] for c in r["controllers"])
+    assert [ln["name"] for ln in r["active_control"]["lines"][2:]] == [c["name"] for c in r["controllers"]]
     w = 2j * np.pi * np.geomspace(1.0, 200.0, 50)
     lqg = next(d for d in default_study.design_results if d.objective == "lqg")
     h2d = next(d for d in default_study.design_results if d.name == "powertrain H2")
     a, b = np.asarray(lqg.controller(w)).ravel(), np.asarray(h2d.controller(w)).ravel()
     assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))
+
+
+@pytest.mark.timeout(300)
+def test_identical_designs_are_designed_once_merged_and_said_so(tmp_path, monkeypatch):
+    import activemount.study as study
+    from activemount.io import design as design_io
+
+    # the same design content under two names: one synthesis, one line and one row, both names in the report
+    text = (REPO / "designs" / "powertrain_hinf.toml").read_text().replace("../systems/", f"{REPO}/systems/")
+    (tmp_path / "a.toml").write_text(text)
+    renamed = text.replace('name = "powertrain H-infinity"', 'name = "the same, renamed"')
+    assert renamed != text
+    (tmp_path / "b.toml").write_text(renamed)
+    calls = []
+    run = design_io.Design.run
+    monkeypatch.setattr(design_io.Design, "run", lambda self, *a, **k: calls.append(self.name) or run(self, *a, **k))
+    monkeypatch.setattr(study, "_DESIGN_CACHE", {})
+    res = run_study(DEFAULT, tmp_path / "s", designs=[tmp_path / "a.toml", tmp_path / "b.toml"], quiet=True)
+    assert calls == ["powertrain H-infinity"], "the second design has the same content: not synthesised again"
+    (c,) = res.results["controllers"]
+    assert c["same_as"] == c["same_content"] == ["the same, renamed"]
+    names = [ln["name"] for ln in res.results["active_control"]["lines"]]
+    assert names == ["passive", "bound within the limits", "powertrain H-infinity"]
+    md = (res.out_dir / "report.md").read_text()
+    assert "the same, renamed has the same design content as powertrain H-infinity" in md
+    assert "| powertrain H-infinity = the same, renamed |" in md
+    # a later study of the same system in this process reuses the design; another plant does not
+    run_study(DEFAULT, tmp_path / "t", designs=[tmp_path / "a.toml"], quiet=True)
+    assert len(calls) == 1
+    run_study(_softer_front(tmp_path), tmp_path / "u", designs=[tmp_path / "a.toml"], quiet=True)
+    assert len(calls) == 2
+
+
+@pytest.mark.timeout(300)
+def test_generic_designs_judge_every_transmitted_force_over_the_default_band(tmp_path):
+    # an active mount no shipped design names: generic designs, whose objective is every transmitted force
+    text = DEFAULT.read_text().replace('name = "engine"', 'name = "motor"', 1)
+    assert text != DEFAULT.read_text()
+    (tmp_path / "motor.toml").write_text(text)
+    r = run_study(tmp_path / "motor.toml", tmp_path / "s", quiet=True).results
+    a = r["active_control"]
+    assert r["designs"]["source"] == "generic"
+    assert a["objective"] == am.active_input.force_outputs(am.load_system(tmp_path / "motor.toml"))
+    assert len(a["objective"]) == 12
+    assert a["band_hz"] == [5.0, 50.0] and a["band_source"] == "default"
+    assert [ln["kind"] for ln in a["lines"]].count("controller") == len(r["controllers"]) >= 1
+    assert r["engine_orders"]["objective"] == a["objective"]
+
+
+def test_band_and_objective_are_stated_and_follow_the_options(tmp_path):
+    # --band-hz given: every line on that band, said so; the objective stays the designs'
+    r = run_study(DEFAULT, tmp_path / "g", band_hz=(20.0, 40.0), designs=[REPO / "designs" / "powertrain_h2.toml"],
+                  quiet=True).results
+    a = r["active_control"]
+    assert a["band_hz"] == [20.0, 40.0] and a["band_source"] == "given" and a["objective"] == FOUR
+    assert r["settings"]["band_hz"] == [20.0, 40.0]
+    md = (tmp_path / "g" / "report.md").read_text()
+    assert "the band 20-40 Hz (given with --band-hz)" in md
+    assert "the objective is the sum of |F|^2 over engine_Fr, transmission_Fr, front_Fq, rear_Fq" in md
 
 
 def test_report_has_what_a_mounting_system_designer_needs(default_study):
@@ -157,9 +340,13 @@ def test_cli_study_user_system_without_active_mount(tmp_path, capsys):
                            str(tmp_path / "s"), "--quiet")
     assert rc == 0, err
     data = json.loads((tmp_path / "s" / "results.json").read_text())
-    assert data["sinusoidal_optimum"] is None and data["controllers"] == []
-    assert data["designs"]["source"] == "none"
-    assert "forces_active.png" not in data["files"]
+    assert data["active_control"] is None and data["controllers"] == []
+    assert data["designs"]["source"] == "none" and data["settings"]["band_source"] == "default"
+    assert "active_control.png" not in data["files"] and "engine_orders.png" in data["files"]
+    o2, _o4 = data["engine_orders"]["orders"]
+    assert list(o2["lines"]) == ["passive"] and o2["convergence_cycles"] == []
+    md = (tmp_path / "s" / "report.md").read_text()
+    assert "The system has no active mount." in md and "## Engine orders" in md
 
 
 @pytest.mark.parametrize("content, match", [b[1:] for b in BAD[:6]], ids=[b[0] for b in BAD[:6]])
@@ -217,9 +404,10 @@ def test_design_file_is_synthesised_on_the_system_given(tmp_path):
     (d,) = res.design_results
     # designed on the softer plant: its generalized plant's physical plant is that system's plant
     np.testing.assert_array_equal(np.asarray(d.generalized_plant.plant.A), np.asarray(system.plant().A))
-    f = np.array(r["controllers"][0]["spectra"]["f_hz"])
-    passive = np.array(r["sinusoidal_optimum"]["cost_passive_n2"])
-    controlled = np.array(r["controllers"][0]["spectra"]["cost_closed_loop_n2"])
+    passive_line, _bound, line = r["active_control"]["lines"]
+    f = np.array(line["spectra"]["f_hz"])
+    passive = np.array(passive_line["spectra"]["cost_n2"])
+    controlled = np.array(line["spectra"]["cost_n2"])
     low = f < 12.0
     f_peak_passive, f_peak_controlled = f[low][np.argmax(passive[low])], f[low][np.argmax(controlled[low])]
     assert abs(f_peak_passive - roll_soft) < 0.3
@@ -259,12 +447,16 @@ def _comparable(data):
 
 
 @pytest.mark.timeout(600)
-def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tmp_path):
+def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tmp_path, monkeypatch):
+    import activemount.study as study
+
     # default, the repository path, an unchanged copy elsewhere: one rule for the designs, the same study
     copy = tmp_path / "elsewhere" / "my_powertrain.toml"
     copy.parent.mkdir()
     copy.write_text(DEFAULT.read_text())
+    monkeypatch.setattr(study, "_DESIGN_CACHE", {})  # each study synthesises its own controllers
     by_path = run_study(DEFAULT, tmp_path / "a", quiet=True).results
+    monkeypatch.setattr(study, "_DESIGN_CACHE", {})
     by_copy = run_study(copy, tmp_path / "b", quiet=True).results
     a, b, c = _comparable(default_study.results), _comparable(by_path), _comparable(by_copy)
     assert a["designs"]["source"] == b["designs"]["source"] == c["designs"]["source"] == "shipped"

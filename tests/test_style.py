@@ -27,10 +27,7 @@ PUBLIC_MODULES = sorted(
 
 #: Modules whose docstrings the lead is rewriting (issue 12): the numpydoc test skips them until the
 #: rewrite lands, then the lead empties this list (every other module is checked now).
-LEAD_OWNED = [
-    "activemount.study",   # being rewritten on branch "study" (issue 14), which makes them complete
-    "activemount.report",
-]
+LEAD_OWNED = []
 
 
 def test_ruff_is_clean():

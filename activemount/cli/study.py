@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 
 #: The system studied when none is given (``activemount.io.shipped.DEFAULT_SYSTEM``).
@@ -11,17 +12,20 @@ DEFAULT_SYSTEM = "powertrain_1active_3passive"
 def add_parser(sub):
     p = sub.add_parser(
         "study", help="full study of a system: modes, decoupling, FRFs, active control; writes a report",
-        description="Eigensolutions (real and complex), decoupling metrics, transmitted-force FRFs by two "
-        "methods, the sinusoidal active-input optimum and the controller designs, written to DIR as "
-        "report.md, report.html, PNG plots and results.json.")
+        description="Mounts and static deflection, eigensolutions (real and complex), requirements, decoupling "
+        "metrics, transmitted-force FRFs by two methods, the controller designs, active control compared on one "
+        "objective and one band (the least-squares bound within the actuator's limits, which is the sinusoidal "
+        "optimum, and each distinct controller: in-band reduction, worst amplification, stroke and cavitation "
+        "against the limits) and engine orders (force against engine speed: passive, the bound, converged "
+        "filtered-x LMS, each controller), written to DIR as report.md, report.html, PNG plots and results.json.")
     p.add_argument("system", nargs="?", default=None, metavar="SYSTEM.toml",
                    help=f"system file or shipped system name (default: {DEFAULT_SYSTEM})")
     p.add_argument("--out", default="activemount-study", metavar="DIR",
                    help="output folder, new or holding a previous study, replaced only when the new study is "
                    "complete (default activemount-study)")
     p.add_argument("--torque-nm", type=float, default=100.0, help="torque amplitude, N m (default 100)")
-    p.add_argument("--band-hz", type=float, nargs=2, default=(5.0, 50.0), metavar=("LO", "HI"),
-                   help="active-control band, Hz (default 5 50)")
+    p.add_argument("--band-hz", type=float, nargs=2, default=None, metavar=("LO", "HI"),
+                   help="band of every active-control line, Hz (default: the band the designs share, else 5 50)")
     p.add_argument("--design", nargs="+", metavar="DESIGN.toml", default=None,
                    help="design files, each applied to SYSTEM: its weights and signals, the controller synthesised "
                    "on SYSTEM's plant (an error when SYSTEM lacks a signal it names); default: the shipped designs "
@@ -41,8 +45,9 @@ def run(args):
     from ..validation import check, check_plausible
 
     check_plausible("--torque-nm", check("--torque-nm", args.torque_nm, positive=True), "torque", what="option")
-    check_plausible("--band-hz", check("--band-hz", args.band_hz, shape=(2,), positive=True, increasing=True),
-                    "frequency", what="option")
+    if args.band_hz is not None:
+        check_plausible("--band-hz", check("--band-hz", args.band_hz, shape=(2,), positive=True, increasing=True),
+                        "frequency", what="option")
 
     try:
         res = run_study(args.system, args.out, torque_nm=args.torque_nm, band_hz=args.band_hz, designs=args.design,
@@ -65,23 +70,35 @@ def run(args):
         bad = [c["requirement"] for c in checks if c["pass_static"] is False or c["pass_complex"] is False]
         w(f"  requirements: {len(checks) - len(bad)} of {len(checks)} met" + (f"; not met: {'; '.join(bad)}" if bad
                                                                                 else "") + "\n")
-    if r["sinusoidal_optimum"]:
-        w(f"  sinusoidal optimum: {r['sinusoidal_optimum']['reduction_db_band']:.1f} dB over the band\n")
     for ctl in r["controllers"]:
         # results.json holds null for a non-finite norm (e.g. an unstable closed loop)
         norm = "-" if ctl["achieved_norm"] is None else f"{ctl['achieved_norm']:.4g}"
         same = "".join(f" (= {n})" for n in ctl["same_as"])
         w(f"  {ctl['name']}{same}: {ctl['objective']} ({ctl['method']}), achieved norm {norm}, "
-          f"{ctl['reduction_db_band']:.2f} dB over the study band, {ctl['reduction_db_design_band']:.2f} dB over "
-          f"its design band {ctl['design_band_hz'][0]:g}-{ctl['design_band_hz'][1]:g} Hz, "
           f"{'stable' if ctl['stable'] else 'UNSTABLE'}\n")
-        j = ctl.get("judging") or {}
-        if j.get("worst_amplification_db") is not None:
-            gap = "" if j["gap_own_stroke_db"] is None else f", {j['gap_own_stroke_db']:.2f} dB below the bound at " \
-                                                          "its own stroke"
-            stroke = "" if j["peak_stroke_m"] is None else f", peak stroke {j['peak_stroke_m'] * 1e3:.3g} mm"
-            w(f"    worst amplification {j['worst_amplification_db']:+.2f} dB at {j['worst_amplification_hz']:.4g} Hz"
-              f"{gap}{stroke}; " + ("; ".join(j["violations"]) or "every actuator limit holds") + "\n")
+    a = r["active_control"]
+    if a is not None:
+        lo, hi = a["band_hz"]
+        w(f"  active control on {', '.join(a['objective'])}, {lo:g}-{hi:g} Hz:\n")
+        for ln in a["lines"][1:]:
+            amp = "" if ln["worst_amplification_db"] is None else \
+                f", worst amplification {ln['worst_amplification_db']:+.2f} dB at {ln['worst_amplification_hz']:.4g} Hz"
+            stroke = ", ".join(f"{1e3 * v:.3g} mm" for v in ln["peak_stroke_m"].values())
+            w(f"    {ln['name']}: {ln['reduction_db']:.2f} dB in band{amp}, peak stroke {stroke}; "
+              + ("; ".join(ln["violations"]) or "within the actuator limits") + "\n")
+    e = r["engine_orders"]
+    speeds = e["table_rpm"]
+    for o in e["orders"]:
+        rpm = e["rpm"]
+        idx = [min(range(len(rpm)), key=lambda i, v=v: abs(rpm[i] - v)) for v in speeds]
+        p = o["lines"]["passive"]["cost_n2"]
+        parts = []
+        for name, ln in o["lines"].items():
+            if name != "passive":
+                parts.append(f"{name} " + "/".join(f"{10 * math.log10(p[i] / max(ln['cost_n2'][i], 1e-300)):+.1f}"
+                                                   for i in idx) + " dB")
+        w(f"  engine order {o['order']:g} at {'/'.join(f'{v:.0f}' for v in speeds)} rpm, reduction against passive "
+          "(+ = less force): " + ("; ".join(parts) or "passive only") + "\n")
     for name in sorted(res.files):
         w(f"  {res.files[name]}\n")
     return 0

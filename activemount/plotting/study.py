@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..deprecation import warn_renamed
 from ._common import figure_axes
 
-__all__ = ["plot_passive_forces", "plot_active_forces", "plot_stroke"]
+__all__ = ["plot_passive_forces", "plot_active_comparison", "plot_engine_order_comparison", "plot_active_forces",
+           "plot_stroke"]
 
 
 def _db(x, ref=1.0):
@@ -39,7 +41,10 @@ def plot_passive_forces(system, f_hz, H_direct, H_ss, torque_nm, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, ax = figure_axes(ax, figsize=(7.0, 4.2))
+    made = ax is None
+    fig, ax = figure_axes(ax, figsize=(7.0, 4.2), constrained_layout=False)
+    if made:  # fixed margins: constrained layout would measure every tick label at each draw
+        fig.subplots_adjust(left=0.11, right=0.98, top=0.92, bottom=0.12)
     f = f_hz
     for i, m in enumerate(system.mounts):
         idx = [3 * i, 3 * i + 1, 3 * i + 2]  # forces are ordered mount by mount, axes p, q, r
@@ -65,7 +70,7 @@ def _style(k):
 
 
 def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=None, labels=None):
-    """Sum of squared transmitted forces: passive, sinusoidal optimum and each controller (dB re 1 N^2).
+    """Deprecated (use :func:`plot_active_comparison`): sum of squared forces, passive, optimum and controllers.
 
     Parameters
     ----------
@@ -86,6 +91,7 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
     -------
     matplotlib.figure.Figure
     """
+    warn_renamed("plot_active_forces", "plot_active_comparison", "activemount.plotting.study", "function")
     fig, ax = figure_axes(ax, figsize=(7.0, 4.2))
     fb, sin = f_hz, sinusoidal
     if sin is not None:
@@ -104,7 +110,7 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
 
 
 def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None, labels=None):
-    """Actuator stroke (mm) of the sinusoidal optimum and of each controller.
+    """Deprecated (use :func:`plot_active_comparison`): the command amplitude (mm) of the optimum and controllers.
 
     Parameters
     ----------
@@ -125,6 +131,7 @@ def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None, labels=None):
     -------
     matplotlib.figure.Figure
     """
+    warn_renamed("plot_stroke", "plot_active_comparison", "activemount.plotting.study", "function")
     fig, ax = figure_axes(ax, figsize=(7.0, 3.6))
     fb, sin = f_hz, sinusoidal
     if sin is not None:
@@ -142,4 +149,163 @@ def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None, labels=None):
     ax.set_yscale("log")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="x-small")
+    return fig
+
+
+#: Line styles by kind in the comparison figures: the bound broad and pale under the others, so that a
+#: line lying on it (the converged FxLMS, a controller as good as the bound) stays visible.
+_KIND = {"passive": dict(color="k", ls="-", lw=3.0, zorder=1.5),
+         "bound": dict(color="C3", ls="-", lw=5.0, alpha=0.35, zorder=1.6),
+         "fxlms": dict(color="C1", ls=(0, (5, 2)), lw=1.6)}
+
+
+#: Controller colours: none of the kinds' (black, red, orange), so no controller looks like the bound or FxLMS.
+_CONTROLLER_COLORS = ["C0", "C2", "C4", "C6", "C8", "C9", "C5", "C7"]
+
+
+def _line_style(kind, k):
+    if kind in _KIND:
+        return dict(_KIND[kind])
+    return dict(_STYLES[k % len(_STYLES)], color=_CONTROLLER_COLORS[k % len(_CONTROLLER_COLORS)])
+
+
+def _band(ax, band):
+    ax.axvspan(band[0], band[1], color="0.85", alpha=0.5, lw=0, zorder=0)
+
+
+def plot_active_comparison(comparison, ax=None):
+    """The active-control comparison: forces, amplification and stroke against the limit, one line per strategy.
+
+    Three panels over the wide band (log frequency), the comparison's band shaded:
+    the objective ``sum |F|^2`` (dB re 1 N^2) of the passive system, the bound
+    within the limits (over the band, where it is defined) and each controller;
+    the amplification against passive (dB; + = more force); the actuator stroke
+    ``|x_A|`` (mm) against its limit.
+
+    Parameters
+    ----------
+    comparison : activemount.comparison.ActiveControlComparison
+    ax : sequence of three Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if ax is None:
+        fig, ax = figure_axes(None, 3, 1, figsize=(7.6, 9.4), sharex=True, constrained_layout=False)
+        fig.subplots_adjust(left=0.12, right=0.97, top=0.95, bottom=0.06, hspace=0.12)
+    else:
+        fig = ax[0].figure
+    a_f, a_amp, a_s = ax
+    c = comparison
+    k = 0
+    for ln in c.lines:
+        st = _line_style(ln.kind, k)
+        k += ln.kind == "controller"
+        label = ln.name + ("" if ln.kind != "bound" else " (= sinusoidal optimum)")
+        a_f.plot(ln.f_hz, 10 * np.log10(np.maximum(ln.cost_n2, 1e-300)), label=label, **st)
+        if ln.amplification_db is not None:
+            a_amp.plot(ln.amplification_f_hz, ln.amplification_db, **st)
+        for x in ln.stroke_m.values():
+            a_s.plot(ln.stroke_f_hz, np.asarray(x) * 1e3, **st)
+    caps = {}
+    for ln in c.lines:
+        caps.update({u: v for u, v in ln.stroke_limit_m.items() if v is not None})
+    for u, cap in caps.items():
+        a_s.axhline(cap * 1e3, color="C3", ls=":", lw=1.2)
+        a_s.annotate(f"{u} stroke limit {cap * 1e3:.3g} mm", (c.amplification_band_hz[0], cap * 1e3),
+                     xytext=(4, 3), textcoords="offset points", fontsize="x-small", color="C3")
+    a_amp.axhline(0.0, color="k", lw=0.8)
+    for a in ax:
+        _band(a, c.band_hz)
+        a.grid(True, which="both", alpha=0.3)
+        a.set_xscale("log")
+    a_s.set_xlim(*c.amplification_band_hz)
+    a_s.set_ylim(0, 1.15 * max([1e3 * v for v in caps.values()] + [a_s.get_ylim()[1] / 1.05]))
+    lo, hi = c.band_hz
+    a_f.set_ylabel(f"root-sum-square force\n(dB re 1 N), T = {c.torque_nm:g} N m")
+    a_amp.set_ylabel("against passive (dB)\n+ = amplified")
+    a_s.set_ylabel("actuator stroke |x_A| (mm)")
+    a_s.set_xlabel("frequency (Hz)")
+    a_f.set_title(f"Objective {', '.join(c.objective)}; band {lo:g}-{hi:g} Hz shaded", fontsize=9)
+    a_f.legend(fontsize="x-small", loc="lower left")
+    return fig
+
+
+def plot_engine_order_comparison(comparison, ax=None):
+    """Force and stroke against engine speed per order, and the FxLMS convergence in cycles.
+
+    One row per order: the objective's root-sum-square force (dB re 1 N) of
+    each line, and the actuator stroke ``|x_A|`` (mm) against its limit; a last
+    row with the FxLMS convergence in order cycles and in seconds.
+
+    Parameters
+    ----------
+    comparison : activemount.comparison.EngineOrderComparison
+    ax : ndarray of Axes (n_orders + 1, 2), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    c = comparison
+    n = len(c.orders)
+    active = any(o["convergence_cycles"] is not None and len(o["convergence_cycles"]) for o in c.orders)
+    rows = n + (1 if active else 0)
+    if ax is None:
+        fig, ax = figure_axes(None, rows, 2, figsize=(10.0, 3.0 * rows + 1.2), sharex=True, squeeze=False,
+                              constrained_layout=False)
+        fig.subplots_adjust(left=0.08, right=0.98, top=1 - 1.0 / (3.0 * rows + 1.2), bottom=0.07, hspace=0.22,
+                            wspace=0.22)
+    else:
+        fig = ax[0][0].figure
+    height = fig.get_size_inches()[1]
+    r = c.rpm
+    for i, o in enumerate(c.orders):
+        a_f, a_s = ax[i][0], ax[i][1]
+        k, low = 0, np.inf
+        for name, ln in o["lines"].items():
+            st = _line_style(ln["kind"], k)
+            k += ln["kind"] == "controller"
+            a_f.plot(r, 10 * np.log10(np.maximum(ln["cost_n2"], 1e-300)), label=name if i == 0 else None, **st)
+            for x in ln["stroke_m"].values():
+                x = np.asarray(x, float) * 1e3
+                a_s.plot(r, np.where(x > 0, x, np.nan), **st)
+                low = min(low, np.nanmin(x[x > 0], initial=np.inf))
+        for u, cap in c.stroke_limit_m.items():
+            if cap is not None:
+                a_s.axhline(cap * 1e3, color="C3", ls=":", lw=1.2)
+                a_s.annotate(f"{u} stroke limit {cap * 1e3:.3g} mm", (r[0], cap * 1e3), xytext=(4, -10),
+                             textcoords="offset points", fontsize="x-small", color="C3")
+        a_f.set_ylabel(f"order {o['order']:g}: root-sum-square\nforce (dB re 1 N)")
+        a_s.set_ylabel(f"order {o['order']:g}: stroke |x_A| (mm)")
+        if not c.stroke_limit_m:
+            a_s.set_visible(False)
+        else:  # strokes span decades below the limit: a log axis shows every curve and the limit
+            a_s.set_yscale("log")
+            top = max([1e3 * v for v in c.stroke_limit_m.values() if v is not None] + [a_s.get_ylim()[1]])
+            a_s.set_ylim(0.5 * low if np.isfinite(low) else 1e-4 * top, 2.0 * top)
+    if active:
+        a_c, a_t = ax[n][0], ax[n][1]
+        for o in c.orders:
+            cyc = np.asarray(o["convergence_cycles"], float)
+            a_c.plot(r, cyc, label=f"order {o['order']:g}")
+            a_t.plot(r, np.asarray(o["convergence_s"], float), label=f"order {o['order']:g}")
+        a_c.set_ylabel(f"FxLMS to within {c.tol_db:g} dB\n(order cycles)")
+        a_t.set_ylabel(f"FxLMS to within {c.tol_db:g} dB (s)")
+        a_t.set_yscale("log")
+        a_c.set_ylim(bottom=0)
+        a_c.legend(fontsize="x-small")
+    from matplotlib.ticker import NullLocator
+
+    for row in ax:
+        for a in row:
+            a.grid(True, alpha=0.3)  # major lines only
+            a.yaxis.set_minor_locator(NullLocator())  # the log axes' minor ticks cost more to draw than they tell
+    for a in ax[-1]:
+        a.set_xlabel("engine speed (rpm)")
+    fig.suptitle(f"{c.engine['name']}: force against engine speed on {', '.join(c.objective)}", fontsize=10,
+                 y=1 - 0.08 / height)
+    fig.legend(*ax[0][0].get_legend_handles_labels(), loc="upper center", bbox_to_anchor=(0.5, 1 - 0.3 / height),
+               ncol=4, fontsize="x-small", frameon=False)
     return fig

@@ -22,6 +22,8 @@ It answers three questions, all through :mod:`activemount.active_input`:
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..active_input import actuator_limits, check_actuators, least_squares_bound
 from ..errors import ParameterError
 
@@ -53,6 +55,7 @@ class SystemDevice:
         self.limits = limits
         self.static_torque_nm = static_torque_nm
         self.actuator_limits = actuator_limits(system, limits, static_torque_nm=static_torque_nm)
+        self._bounds = {}  # (grid, outputs, torque, caps) -> result: designs judged on one device share their bounds
 
     @property
     def inputs(self):
@@ -110,8 +113,13 @@ class SystemDevice:
                 raise ParameterError(f"bound: stroke caps for {sorted(unknown)}, which are not actuator inputs "
                                      f"({self.inputs})")
             limits = {u: dict(stroke_m=caps.get(u), peak_force_n=None, cavitation=False) for u in self.inputs}
-        return least_squares_bound(self.system, f_hz, outputs=list(outputs), torque_nm=torque_nm, limits=limits,
-                                   static_torque_nm=self.static_torque_nm)
+        f = np.asarray(f_hz, dtype=float)
+        key = (f.tobytes(), tuple(outputs), float(torque_nm),
+               None if limits is None else tuple(sorted((u, v["stroke_m"]) for u, v in limits.items())))
+        if key not in self._bounds:
+            self._bounds[key] = least_squares_bound(self.system, f, outputs=list(outputs), torque_nm=torque_nm,
+                                                    limits=limits, static_torque_nm=self.static_torque_nm)
+        return self._bounds[key]
 
     def __repr__(self):
         return f"SystemDevice({self.system.name!r}, inputs={self.inputs})"
