@@ -1,7 +1,9 @@
 """Study reports: Markdown and a self-contained HTML page from a study's results.
 
 Both are built from one list of sections (headings, paragraphs, tables,
-figures); the HTML embeds its figures as base64 PNG so it travels as one file.
+figures) made from the study's ``results.json`` data alone, so the report
+shows what the file holds; the HTML embeds its figures as base64 PNG so it
+travels as one file.
 """
 
 from __future__ import annotations
@@ -21,41 +23,153 @@ def _mm(x_m):
     return "-" if x_m is None else f"{x_m * 1e3:.3g}"
 
 
-def _mode_table(result, d):
-    head = ["mode", "f (Hz)", "zeta", "dominant DOF", "decoupling (%)", "KE about TRA (%)"] + list(result.dof_names)
+def _mark(ok):
+    return "-" if ok is None else ("pass" if ok else "FAIL")
+
+
+def _mode_table(d):
+    names = d["dof_names"]
+    assigned = any("assignment_margin" in m for m in d["modes"])
+    head = ["mode", "f (Hz)", "zeta", "dominant DOF", "decoupling (%)", "KE about TRA (%)"] + list(names)
+    if assigned:
+        head += ["MAC to real mode", "margin"]
     rows = []
     for i, m in enumerate(d["modes"]):
         rows.append([str(i + 1), f"{m['natural_frequency_hz']:.3f}", f"{m['damping_ratio']:.4f}", m["dominant_dof"],
-                     f"{m['decoupling_index_percent']:.1f}", f"{m['tra_kinetic_energy_percent']:.1f}"]
-                    + [f"{m['kinetic_energy_percent'][n]:.1f}" for n in result.dof_names])
+                     f"{m['decoupling_percent']:.1f}", f"{m['tra_kinetic_energy_percent']:.1f}"]
+                    + [f"{m['kinetic_energy_percent'][n]:.1f}" for n in names])
+        if assigned:
+            rows[-1] += [_f(m.get("assignment_mac"), ".3f"), _f(m.get("assignment_margin"), ".3f")]
     return head, rows
 
 
-def build_sections(res, real, cplx, files):
-    """The report's content as ``(kind, payload)`` items."""
-    S = []
-    sysd = res["system"]
-    st = res["settings"]
-    S.append(("h1", f"Mounting-system study: {sysd['name']}"))
-    S.append(("p", f"System file `{sysd['file']}`; {sysd['n_mounts']} mounts ({', '.join(sysd['mounts'])}); "
-                   f"powertrain {sysd['mass_kg']:g} kg; active inputs: {', '.join(sysd['active_inputs']) or 'none'}; "
-                   f"plant states: {sysd['plant_states'] if sysd['plant_states'] is not None else 'not realizable'}. "
-                   f"Torque amplitude {st['torque_nm']:g} N m; active-control band {st['band_hz'][0]:g}-"
-                   f"{st['band_hz'][1]:g} Hz. activemount {res['activemount_version']}."))
+def _assignment_note(d):
+    """What the MAC columns mean, and any near-tie, from the complex modes' data."""
+    margins = [(i + 1, m["assignment_margin"]) for i, m in enumerate(d["modes"])
+               if m.get("assignment_margin") is not None]
+    if not margins:
+        return None
+    threshold = d.get("assignment_margin_threshold", 0.1)
+    small = [f"mode {k} ({v:.3f})" for k, v in margins if v < threshold]
+    worst = min(margins, key=lambda kv: kv[1])
+    text = ("Mode assignment: each complex mode is the plant eigenvector that best matches a real mode (mass-weighted "
+            "MAC, one-to-one); the margin is its MAC less the best other candidate's. ")
+    if small:
+        return text + (f"NEAR-TIE below {threshold:g}: {', '.join(small)}; the pairing of these modes with their real "
+                       "modes (and their dominant DOF) is uncertain.")
+    return text + (f"Smallest margin {worst[1]:.3f} (mode {worst[0]}), above the {threshold:g} below which a "
+                   "pairing is reported as a near-tie.")
 
+
+def _vec(v, fmt=".3g"):
+    return "[" + ", ".join(format(x, fmt) for x in v) + "]"
+
+
+def _mounts(S, res):
+    t = res["mounts"]
+    f1, f2 = t["f_hz"][0], t["f_hz"][-1]
+    head = ["mount", "position (m)", "orientation (deg)", "axis", "model", "k static (kN/m)", "c static (N s/m)",
+            f"|K| at {f1:g} Hz (kN/m)", f"|K| at {f2:g} Hz (kN/m)", f"loss angle at {f2:g} Hz (deg)"]
+    rows, tracks = [], []
+    for r in t["rows"]:
+        first = r["axis"] == "p"
+        model = r["model"] + (f" ({r['preset']})" if r["preset"] else "") + (", active" if r["active"] else "")
+        rows.append([r["mount"] if first else "", _vec(r["position_m"]) if first else "",
+                     _vec(r["orientation_deg"], ".4g") if first else "", r["axis"], model,
+                     f"{r['k_static_n_per_m'] / 1e3:.4g}", f"{r['c_static_n_s_per_m']:.4g}",
+                     f"{r['dynamic'][0]['stiffness_n_per_m'] / 1e3:.4g}",
+                     f"{r['dynamic'][-1]['stiffness_n_per_m'] / 1e3:.4g}", f"{r['dynamic'][-1]['loss_angle_deg']:.1f}"])
+        if r.get("track_resonance_hz") is not None:
+            tracks.append(f"{r['mount']}_{r['axis']} {r['track_resonance_hz']:.1f} Hz")
+    S.append(("h2", "Mounts"))
+    S.append(("p", "Elastic centres in the reference frame (origin at the CG, x along the crankshaft, z up), local "
+                   "axes p, q, r from the Euler \"xyz\" angles; static rates k(0) and dIm K/d omega at 0 Hz, dynamic "
+                   f"stiffness |K| and loss angle at the band edges. Active inputs: "
+                   f"{', '.join(res['system']['active_inputs']) or 'none'}."
+              + (f" Inertia-track resonance: {'; '.join(tracks)}." if tracks else "")))
+    S.append(("table", (head, rows)))
+
+
+def _static(S, res):
+    st = res["static_deflection"]
+    w, plus, minus = st["cases"]
+    g = sum(v * v for v in st["gravity"]) ** 0.5
+    S.append(("h2", "Static deflection"))
+    S.append(("p", f"Static element rates; the powertrain's weight ({res['system']['mass_kg'] * g:.0f} N, gravity "
+                   f"{_vec(st['gravity'], '.4g')} m/s^2) alone and with a static reaction torque of "
+                   f"{st['torque_nm']:g} N m about the crank axis of either sign (drive and coast: "
+                   "--static-torque-nm or [static] in the requirements)."))
+    S.append(("p", "Deflection: the motion of the powertrain-side end along each local axis (the weight moves it "
+                   "down, so an upward r axis shows a negative deflection). Load: static rate times deflection, same "
+                   "sign (negative along an upward r axis: carried in compression). The loads add up to "
+                   f"{_vec([round(v, 1) + 0.0 for v in w['mount_forces_sum_n']], '.1f')} N in the reference "
+                   "frame, balancing the weight. Largest "
+                   f"deflection under weight + torque: {st['largest_deflection_mm']:.3g} mm."))
+    head = ["mount", "weight: deflection p, q, r (mm)", "|d| (mm)", "weight: load p, q, r (N)",
+            f"weight + {st['torque_nm']:g} N m: |d| (mm)", f"weight - {st['torque_nm']:g} N m: |d| (mm)"]
+    rows = []
+    for a, b, c in zip(w["per_mount"], plus["per_mount"], minus["per_mount"]):
+        rows.append([a["mount"], _vec([1e3 * v for v in a["deflection_m"]], ".3f"),
+                     f"{1e3 * a['deflection_norm_m']:.3f}", _vec(a["force_n"], ".4g"),
+                     f"{1e3 * b['deflection_norm_m']:.3f}", f"{1e3 * c['deflection_norm_m']:.3f}"])
+    S.append(("table", (head, rows)))
+    cg = w["cg_displacement"]
+    S.append(("p", f"CG under weight: {1e3 * cg['x']:.3f}, {1e3 * cg['y']:.3f}, {1e3 * cg['z']:.3f} mm; rotation "
+                   f"{_rad_deg(cg['rx'])}, {_rad_deg(cg['ry'])}, {_rad_deg(cg['rz'])} deg."))
+
+
+def _rad_deg(x):
+    return f"{x * 180 / 3.141592653589793:.3f}"
+
+
+def _requirements(S, res):
+    S.append(("h2", "Requirements"))
+    req = res.get("requirements")
+    if req is None:
+        S.append(("p", "No requirements were given: add [[requirements]] to the system file or give "
+                       "--requirements FILE (frequency bands per named mode, decoupling, TRA alignment, static "
+                       "deflection; format in activemount.io.requirements)."))
+        return
+    n = len(req["checks"])
+    ok = sum(1 for c in req["checks"] if c["pass_static"] is not False and c["pass_complex"] is not False)
+    S.append(("p", f"From `{req['source']}`: {ok} of {n} requirements hold for both the real modes with static rates "
+                   "and the complex modes (frequency-dependent elements, damping). Named modes: x..rz is the mode "
+                   "with the largest kinetic energy in that DOF, roll the one with the largest share about the TRA; "
+                   f"static deflection under weight + {req['static_torque_nm']:g} N m."))
+    head = ["requirement", "static rates", "", "complex modes", ""]
+    rows = [[c["requirement"], _f(c["value_static"], ".4g"), _mark(c["pass_static"]), _f(c["value_complex"], ".4g"),
+             _mark(c["pass_complex"])] for c in req["checks"]]
+    S.append(("table", (head, rows)))
+
+
+def _notes(S, res, topic):
+    for n in res["notes"]:
+        if n["topic"] == topic:
+            S.append(("p", "Note: " + n["text"]))
+
+
+def _modes(S, res, files):
     S.append(("h2", "Eigensolutions"))
     S.append(("p", "Complex modes: eigenvalues of the interconnected plant's first-order form (non-proportional "
                    "damping and the mounts' internal states included); kinetic-energy distribution (KED) as the "
                    "time-averaged kinetic energy of each mode, percent per DOF."))
-    S.append(("table", _mode_table(cplx, res["modes"]["complex"])))
-    if res["modes"]["internal_modes_hz"]:
-        S.append(("p", "Mount internal (fluid/actuator) modes: "
-                       + ", ".join(f"{v:.2f} Hz" for v in res["modes"]["internal_modes_hz"]) + "."))
+    cx = res["modes"]["complex"]
+    S.append(("table", _mode_table(cx)))
+    note = _assignment_note(cx)
+    if note:
+        S.append(("p", note))
+    if cx["internal_modes"]:
+        S.append(("p", "Mount internal (fluid/actuator) modes: " + ", ".join(
+            f"{m['natural_frequency_hz']:.2f} Hz (zeta {m['damping_ratio']:.3f})" for m in cx["internal_modes"]) + "."))
     S.append(("p", "Real (undamped) modes with static element rates:"))
-    S.append(("table", _mode_table(real, res["modes"]["real"])))
+    S.append(("table", _mode_table(res["modes"]["real"])))
+    _notes(S, res, "frequency shift")
+    _notes(S, res, "negative kinetic energy")
     if "ked.png" in files:
         S.append(("img", ("ked.png", "Kinetic-energy distribution of the complex modes")))
 
+
+def _decoupling(S, res, files):
     dec = res["decoupling"]
     S.append(("h2", "Torque roll axis and decoupling"))
     a = dec["tra_direction"]
@@ -68,7 +182,9 @@ def build_sections(res, real, cplx, files):
     if "decoupling.png" in files:
         S.append(("img", ("decoupling.png", "Share of the torque response's kinetic energy about the TRA")))
 
-    frf = res["frf"]
+
+def _passive(S, res, files):
+    frf, st = res["frf"], res["settings"]
     S.append(("h2", "Transmitted forces (passive)"))
     agree = frf["max_rel_difference_statespace_vs_direct"]
     S.append(("p", "FRFs by direct inversion (element rates at every frequency) and by the state space of the "
@@ -79,58 +195,218 @@ def build_sections(res, real, cplx, files):
     if "forces_passive.png" in files:
         S.append(("img", ("forces_passive.png", "Transmitted force per mount, passive (dB re 1 N)")))
 
+
+_BAND_SOURCE = {"given": "given with --band-hz", "designs": "the band the designs share",
+                "default": "the default band: the designs give none they share"}
+
+
+def _limit_words(lims):
+    words = []
+    for lim in lims or []:
+        parts = [f"stroke {1e3 * lim['stroke_m']:.3g} mm" if lim["stroke_m"] is not None else "no stroke limit"]
+        if lim["peak_force_n"] is not None:
+            parts.append(f"peak force {lim['peak_force_n']:.4g} N")
+        if lim["min_pressure_pa"] is not None:
+            parts.append(f"{lim['pressure_name']} above {lim['min_pressure_pa'] / 1e3:.3g} kPa absolute (cavitation)")
+        words.append(f"{lim['input']}: " + ", ".join(parts))
+    return "; ".join(words)
+
+
+def _strokes(ln):
+    return ", ".join(f"{_mm(v)} / {_mm(ln['stroke_limit_m'].get(u))}" for u, v in ln["peak_stroke_m"].items()) or "-"
+
+
+def _margins(ln):
+    return ", ".join(f"{v / 1e3:.3g}" for v in ln["cavitation_margin_pa"].values() if v is not None) or "-"
+
+
+def _merged_words(res):
+    out = []
+    for c in res["controllers"]:
+        if not c["same_as"]:
+            continue
+        content = c.get("same_content") or []
+        others = [n for n in c["same_as"] if n not in content]
+        if content:
+            out.append(f"{', '.join(content)} {'has' if len(content) == 1 else 'have'} the same design content as "
+                       f"{c['name']} (generalized plant, objective, route and options): designed once, one line and "
+                       "one row for them")
+        if others:
+            out.append(f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} the same controller as "
+                       f"{c['name']} (their frequency responses agree to {c['same_max_rel_difference']:.1e} relative "
+                       "over 0.5-500 Hz): one line and one row for them")
+    return out
+
+
+def _active(S, res, files):
     S.append(("h2", "Active control"))
-    sin = res.get("sinusoidal_optimum")
-    if sin is None:
+    a = res.get("active_control")
+    if a is None:
         S.append(("p", "The system has no active mount."))
-    else:
-        S.append(("p", f"Sinusoidal optimum (constant X_A, phi_A at each frequency, complex least squares on the "
-                       f"sum of squared transmitted-force amplitudes): {sin['reduction_db_band']:.1f} dB less force "
-                       f"energy over the band, largest stroke {sin['max_stroke_mm']:.3g} mm."))
-        if res["controllers"]:
-            head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable",
-                    "margin", "reduction, study band (dB)", "reduction, design band (dB)", "peak stroke (mm)",
-                    "solve (s)"]
-            rows = []
-            for c in res["controllers"]:
-                m = c["margins"]
-                margin = next((f"{k} {v:.3g}" for k, v in m.items() if isinstance(v, (int, float))), "-")
-                rows.append([c["name"], c["objective"], c["method"], _f(c["achieved_norm"], ".5g"),
-                             _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
-                             "yes" if c["stable"] else "NO", margin, f"{c['reduction_db_band']:.2f}",
-                             f"{c['reduction_db_design_band']:.2f} ({c['design_band_hz'][0]:g}-"
-                             f"{c['design_band_hz'][1]:g} Hz)",
-                             f"{c['actuator_peak_m'] * 1e3:.3g}", f"{c['solve_time_s']:.2f}"])
-            S.append(("p", "Controllers: the achieved norm is computed from the closed loop formed again from the "
-                           "plant and the controller; the solver's own claim is shown for comparison only. "
-                           "Reductions: passive over closed-loop energy of all transmitted forces in the band."))
-            S.append(("table", (head, rows)))
-            jrows = []
-            for c in res["controllers"]:
-                j = c.get("judging") or {}
-                if not j:
-                    continue
-                lo, hi = j["amplification_band_hz"]
-                amp = f"{_f(j['worst_amplification_db'], '+.2f')} at {_f(j['worst_amplification_hz'], '.4g')} Hz"
-                jrows.append([c["name"], amp,
-                              f"{_f(j['bound_own_stroke_db'], '.2f')} (gap {_f(j['gap_own_stroke_db'], '.2f')})",
-                              f"{_f(j['bound_stroke_limit_db'], '.2f')} (gap {_f(j['gap_stroke_limit_db'], '.2f')})",
-                              f"{_mm(j['peak_stroke_m'])} / {_mm(j['stroke_limit_m'])}",
-                              _f(None if j["cavitation_margin_pa"] is None else j["cavitation_margin_pa"] / 1e3, ".3g"),
-                              "; ".join(j["violations"]) or "none"])
-            if jrows:
-                t0 = res["settings"]["torque_nm"]
-                S.append(("p", f"How the controllers are judged (design band, all transmitted forces, per {t0:g} N m; "
-                               f"amplification over {lo:g}-{hi:g} Hz, + = more force than passive): the least-squares "
-                               "bound is the per-frequency optimum with the design's own peak stroke, and with the "
-                               "actuator's stroke limit; the gap is the bound minus the design's reduction."))
-                S.append(("table", (["design", "worst amplification (dB)", "bound at own stroke (dB)",
-                                     "bound at stroke limit (dB)", "peak stroke / limit (mm)",
-                                     "cavitation margin (kPa)", "violations"], jrows)))
-        if "forces_active.png" in files:
-            S.append(("img", ("forces_active.png", "Transmitted force: passive vs active (dB re 1 N^2)")))
-        if "stroke.png" in files:
-            S.append(("img", ("stroke.png", "Actuator stroke")))
+        return
+    lo, hi = a["band_hz"]
+    wl, wh = a["amplification_band_hz"]
+    S.append(("p", f"Every line is judged on one objective and one band (docs/theory.md#judging): the objective is "
+                   f"the sum of |F|^2 over {', '.join(a['objective'])} ({a['objective_how']}), the band "
+                   f"{lo:g}-{hi:g} Hz ({_BAND_SOURCE[a['band_source']]}), the torque {a['torque_nm']:g} N m. "
+                   "In-band reduction: passive over active energy of the objective on a uniform grid of the band "
+                   f"(positive = less force). Worst amplification: the largest ratio over {wl:g}-{wh:g} Hz (+ = more "
+                   "force than passive). Peak stroke |x_A| and the smallest cavitation margin (the lowest absolute "
+                   "chamber pressure less the vapour pressure; negative = cavitates): for a controller over "
+                   f"{wl:g}-{wh:g} Hz, for the bound over the band, where it is defined. Actuator limits: "
+                   f"{_limit_words(a['limits'])}."))
+    bound = next(ln for ln in a["lines"] if ln["kind"] == "bound")
+    binding = bound["details"].get("binding_limits") or []
+    share = bound["details"].get("binding_share") or {}
+    free = a["unconstrained"]
+    S.append(("p", "The least-squares bound within the actuator's limits is the sinusoidal optimum within them: the "
+                   "same computation (at each frequency the command amplitude and phase that minimise the objective, "
+                   "projected onto the stroke, force and cavitation limits), so it is one line. "
+                   + (f"The {' and '.join(binding)} limit binds at "
+                      + ", ".join(f"{100 * share[k]:.0f}%" for k in binding) + " of the band's frequencies. "
+                      if binding else "No limit binds. ")
+                   + f"Without the limits (for reference only, not drawn) the optimum would give "
+                   f"{free['reduction_db']:.2f} dB with {_mm(max(free['peak_stroke_m'].values()))} mm of stroke"
+                   + (": " + "; ".join(free["violations"]) + "." if free["violations"] else
+                      ", within the limits anyway.")))
+    des = res["designs"]
+    how = {"files": "the design files given", "shipped": "the default rule", "generic": "the default rule",
+           "none": "none"}[des["source"]]
+    S.append(("p", f"Controllers ({how}). Default rule: {des['rule']}"))
+    if des["notes"]:
+        S.append(("list", [f"{note}." for note in des["notes"]]))
+    merged = _merged_words(res)
+    if merged:
+        S.append(("p", " ".join(f"{m}." for m in merged)))
+    rows = []
+    for ln in a["lines"]:
+        if ln["kind"] == "passive":
+            continue
+        amp = "-" if ln["worst_amplification_db"] is None else \
+            f"{ln['worst_amplification_db']:+.2f} at {ln['worst_amplification_hz']:.4g} Hz"
+        d = ln["details"]
+        own = "-" if d.get("bound_own_stroke_db") is None else \
+            f"{d['bound_own_stroke_db']:.2f} (gap {d['gap_own_stroke_db']:.2f})"
+        name = ln["name"] + ("" if ln["kind"] != "bound" else " (= sinusoidal optimum)") + \
+            "".join(f" = {n}" for n in ln["same_as"])
+        rows.append([name, f"{ln['reduction_db']:.2f}", amp, _strokes(ln), _margins(ln), own,
+                     "; ".join(ln["violations"]) or "none"])
+    S.append(("table", (["line", f"in-band reduction {lo:g}-{hi:g} Hz (dB)", f"worst amplification {wl:g}-{wh:g} Hz "
+                         "(dB)", "peak stroke / limit (mm)", "cavitation margin (kPa)",
+                         "bound at its own peak stroke (dB)", "violations"], rows)))
+    S.append(("p", "A per-frequency optimum (the bound) never puts more force than passive where u = 0 is "
+                   "feasible: it has no amplification. The bound at a controller's own peak stroke (over "
+                   f"{wl:g}-{wh:g} Hz) is the best any input of that stroke could do in the band; the gap is the "
+                   "bound minus the controller's reduction."))
+    for n in a["notes"]:
+        S.append(("p", "Note: " + n + "."))
+    ctrl = res["controllers"]
+    if ctrl:
+        head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable", "margin",
+                "design band (Hz)", "solve (s)"]
+        rows = []
+        for c in ctrl:
+            m = c["margins"]
+            margin = next((f"{k} {v:.3g}" for k, v in m.items() if isinstance(v, (int, float))), "-")
+            band = "-" if c["design_band_hz"] is None else f"{c['design_band_hz'][0]:g}-{c['design_band_hz'][1]:g}"
+            rows.append([c["name"] + "".join(f" = {n}" for n in c["same_as"]), c["objective"], c["method"],
+                         _f(c["achieved_norm"], ".5g"), _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
+                         "yes" if c["stable"] else "NO", margin, band, f"{c['solve_time_s']:.2f}"])
+        S.append(("p", "The controllers' synthesis: the achieved norm is computed from the closed loop formed again "
+                       "from the plant and the controller; the solver's own claim is shown for comparison only."))
+        S.append(("table", (head, rows)))
+    if "active_control.png" in files:
+        S.append(("img", ("active_control.png", f"Active control on one objective, {lo:g}-{hi:g} Hz shaded: force "
+                                                "(root-sum-square of the objective's forces), against passive, and "
+                                                "actuator stroke against its limit")))
+
+
+def _orders(S, res, files):
+    e = res["engine_orders"]
+    S.append(("h2", "Engine orders"))
+    rpm = e["rpm"]
+    orders = ", ".join(f"{o['order']:g}" for o in e["orders"])
+    S.append(("p", f"Excitation: {e['engine']['name']} ({e['engine']['description']}; docs/theory.md#engine-orders), "
+                   f"orders {orders}, "
+                   f"{rpm[0]:.0f}-{rpm[-1]:.0f} rpm at steady "
+                   f"speeds; force: the root-sum-square of {', '.join(e['objective'])} at the order frequency. Lines: "
+                   + ", ".join(e["orders"][0]["lines"]) + ". A controller is closed at each order frequency; "
+                   "designed for its band, it may amplify outside it."))
+    for n in e["notes"]:
+        S.append(("p", "Note: " + n))
+    idx = [min(range(len(rpm)), key=lambda i, v=v: abs(rpm[i] - v)) for v in e["table_rpm"]]
+    for o in e["orders"]:
+        names = list(o["lines"])
+        head = ["rpm", "f (Hz)", "torque (N m)"] + [f"{n} (N)" if n == "passive" else f"{n} (N, dB)" for n in names]
+        conv = o["convergence_cycles"] if o["convergence_cycles"] else None
+        if conv:
+            head.append("FxLMS convergence (cycles, s)")
+        rows = []
+        for i in idx:
+            p = o["lines"]["passive"]["cost_n2"][i]
+            row = [f"{rpm[i]:.0f}", f"{o['f_hz'][i]:.4g}", f"{o['torque_nm'][i]:.4g}"]
+            for n in names:
+                c = o["lines"][n]["cost_n2"][i]
+                row.append(f"{c ** 0.5:.3g}" if n == "passive" else
+                           f"{c ** 0.5:.3g} ({_f(None if not c else 10 * _log10(p / c), '+.1f')})")
+            if conv:
+                cyc = conv[i]
+                row.append("never" if cyc is None else f"{cyc:.0f} ({o['convergence_s'][i]:.3g} s)")
+            rows.append(row)
+        S.append(("p", f"Order {o['order']:g}: force per line at a few speeds (in brackets the reduction against "
+                       "passive, dB; + = less force)."))
+        S.append(("table", (head, rows)))
+        bad = [f"{n}: {'; '.join(v['violations'])}" for n, v in o["lines"].items() if v["violations"]]
+        S.append(("p", f"Order {o['order']:g}, actuator limits over {rpm[0]:.0f}-{rpm[-1]:.0f} rpm: "
+                       + ("; ".join(bad) if bad else "every line within the limits") + "."))
+    if "engine_orders.png" in files:
+        S.append(("img", ("engine_orders.png", "Force and actuator stroke against engine speed per order; FxLMS "
+                                               "convergence in order cycles and seconds")))
+
+
+def _log10(x):
+    import math
+
+    return math.log10(x)
+
+
+def build_sections(res, files):
+    """The report's content as ``(kind, payload)`` items, from the ``results.json`` data ``res``.
+
+    Parameters
+    ----------
+    res : dict
+        The study's results (the content of ``results.json``).
+    files : sequence of str
+        Names of the files of the study folder (figures are shown when listed).
+
+    Returns
+    -------
+    list of (str, object)
+        ``("h1" | "h2" | "p", text)``, ``("list", items)``, ``("table", (head, rows))`` or
+        ``("img", (file, caption))``.
+    """
+    S = []
+    sysd = res["system"]
+    st = res["settings"]
+    S.append(("h1", f"Mounting-system study: {sysd['name']}"))
+    if sysd["description"]:
+        S.append(("p", sysd["description"] + "."))
+    shipped = " (shipped with activemount)" if sysd["shipped"] else ""
+    S.append(("p", f"System file `{sysd['file']}`{shipped}; {sysd['n_mounts']} mounts ({', '.join(sysd['mounts'])}); "
+                   f"powertrain {sysd['mass_kg']:g} kg; active inputs: {', '.join(sysd['active_inputs']) or 'none'}; "
+                   f"plant states: {sysd['plant_states'] if sysd['plant_states'] is not None else 'not realizable'}. "
+                   f"Torque amplitude {st['torque_nm']:g} N m; band {st['band_hz'][0]:g}-{st['band_hz'][1]:g} Hz "
+                   f"({_BAND_SOURCE[st['band_source']]}). activemount {res['activemount_version']}, run "
+                   f"{res['run_id']}."))
+    _mounts(S, res)
+    _static(S, res)
+    _requirements(S, res)
+    _modes(S, res, files)
+    _decoupling(S, res, files)
+    _passive(S, res, files)
+    _active(S, res, files)
+    _orders(S, res, files)
     return S
 
 
@@ -143,6 +419,8 @@ def _md(sections):
             out.append(f"## {p}\n")
         elif kind == "p":
             out.append(f"{p}\n")
+        elif kind == "list":
+            out += [f"- {item}" for item in p] + [""]
         elif kind == "table":
             head, rows = p
             out.append("| " + " | ".join(head) + " |")
@@ -160,7 +438,15 @@ padding:0 1em;color:#222;line-height:1.45}h1{border-bottom:2px solid #345}h2{mar
 table{border-collapse:collapse;font-size:0.85em;margin:0.6em 0;display:block;overflow-x:auto}
 th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#e8eef4}
 td:first-child,th:first-child{text-align:left}figure{margin:1em 0}img{max-width:100%}
-figcaption{font-size:0.85em;color:#555}code{background:#f3f3f3;padding:0 3px}"""
+figcaption{font-size:0.85em;color:#555}code{background:#f3f3f3;padding:0 3px}
+td.pass{background:#e3f4e3}td.fail{background:#f9dede;font-weight:bold}td.text{text-align:left}"""
+
+
+def _cell(c):
+    cls = {"pass": "pass", "FAIL": "fail"}.get(c)
+    if cls is None and c and not (c[0].isdigit() or c[0] in "-+[."):
+        cls = "text"  # words left-aligned, numbers right-aligned
+    return f"<td{f' class={chr(34)}{cls}{chr(34)}' if cls else ''}>{html.escape(c)}</td>"
 
 
 def _html(sections, folder):
@@ -175,11 +461,13 @@ def _html(sections, folder):
             parts = text.split("`")
             text = "".join(f"<code>{t}</code>" if i % 2 else t for i, t in enumerate(parts))
             out.append(f"<p>{text}</p>")
+        elif kind == "list":
+            out.append("<ul>" + "".join(f"<li>{html.escape(item)}</li>" for item in p) + "</ul>")
         elif kind == "table":
             head, rows = p
             cells = "".join(f"<th>{html.escape(h)}</th>" for h in head)
             out.append(f"<table><thead><tr>{cells}</tr></thead><tbody>")
-            out += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in rows]
+            out += ["<tr>" + "".join(_cell(c) for c in r) + "</tr>" for r in rows]
             out.append("</tbody></table>")
         elif kind == "img":
             name, alt = p
@@ -190,8 +478,16 @@ def _html(sections, folder):
     return "\n".join(out)
 
 
-def write_reports(res, real, cplx, folder, files):
-    """Write ``report.md`` and the self-contained ``report.html`` into ``folder``."""
-    sections = build_sections(res, real, cplx, files)
+def write_reports(res, folder):
+    """Write ``report.md`` and the self-contained ``report.html`` into ``folder``.
+
+    Parameters
+    ----------
+    res : dict
+        The study's results (``results.json`` data), ``files`` included.
+    folder : str or Path
+        The folder that holds the plots; the reports are written beside them.
+    """
+    sections = build_sections(res, res["files"])
     Path(folder, "report.md").write_text(_md(sections))
     Path(folder, "report.html").write_text(_html(sections, folder))

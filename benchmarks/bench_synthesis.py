@@ -73,6 +73,8 @@ def problems():
     # and second-order weights on every force and command.
     spec = read_toml(root / "systems" / "powertrain_1active_3passive.toml")
     spec["mounts"][1]["axes"] = {"r": {"model": "active-hydraulic", "preset": "active_mount_D"}}
+    for key in ("stiffness", "damping"):  # the active element sets axis r: Voigt rates for p and q only
+        spec["mounts"][1][key] = dict(zip("pq", spec["mounts"][1][key][:2]))
     two = system_from_dict(spec, source="two-active powertrain")
     Wf2 = 3e-3 * (s / (2 * np.pi * 20) + 1) ** 2 / (s / (2 * np.pi * 60) + 1) ** 2
     Wu2 = 500.0 * (s / (2 * np.pi * 100) + 1) ** 2 / (s / (2 * np.pi * 1000) + 1) ** 2

@@ -237,6 +237,8 @@ def test_two_actuators_cone_program_against_independent_optimiser(active_system)
 
     data = am.io.read_toml(REPO / "systems" / "powertrain_1active_3passive.toml")
     data["mounts"][1]["axes"] = {"r": {"model": "active-hydraulic", "preset": "active_mount_D"}}
+    for key in ("stiffness", "damping"):  # the active element sets axis r: Voigt rates for p and q only
+        data["mounts"][1][key] = dict(zip("pq", data["mounts"][1][key][:2]))
     two = system_from_dict(data)
     assert [n for n, _ in two.active_inputs] == ["engine_u", "transmission_u"]
     f = [12.0, 30.0]

@@ -247,3 +247,14 @@ def test_mount_d_notch_and_the_representative_decoupler():
     zeta_f = pub.R_d / (4 * np.pi * pub.I_d)
     assert zeta_f == pytest.approx(100.0 / (4 * np.pi * 6e-3), rel=1e-12)
     assert np.all(np.abs(pub.dynamic_stiffness(f)) > fixed)  # stiffer than the fixed mount above 100 Hz
+
+
+def test_zero_frequency_damping_closed_form_equals_the_state_space_derivative(mount_d):
+    # c(0) = dIm K/d omega at 0: the closed form of HydraulicMount against the generic dK/ds of its block
+    from activemount.mounts.elements import Element
+
+    for m in (mount_d, mount_d.replace(R_i=0.0), mount_d.replace(b_r=0.0, R_i=2 * mount_d.R_i)):
+        assert m._zero_frequency_damping() == pytest.approx(Element._zero_frequency_damping(m), rel=1e-12)
+    # and the limit of Im K / omega
+    w = 2 * np.pi * 1e-4
+    assert mount_d.rates(0.0)[1] == pytest.approx(mount_d.dynamic_stiffness(1e-4).imag / w, rel=1e-7)

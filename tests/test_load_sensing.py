@@ -133,7 +133,7 @@ def test_a_design_file_measures_the_estimate(tmp_path):
     text = text.replace('name = "transmission"\nposition = [-0.30, 0.05, 0.12]\norientation_deg = [0.0, 0.0, 0.0]\n'
                         'stiffness = [120e3, 120e3, 200e3]\ndamping = [240.0, 240.0, 400.0]\n',
                         'name = "transmission"\nposition = [-0.30, 0.05, 0.12]\norientation_deg = [0.0, 0.0, 0.0]\n'
-                        'stiffness = [120e3, 120e3, 200e3]\ndamping = [240.0, 240.0, 400.0]\n[mounts.axes.r]\n'
+                        'stiffness = {p = 120e3, q = 120e3}\ndamping = {p = 240.0, q = 240.0}\n[mounts.axes.r]\n'
                         'model = "hydraulic"\npreset = "mount_D"\nload_sensor = { A_r = 3.2e-3 }\n')
     assert "load_sensor" in text
     (tmp_path / "sys.toml").write_text(text)

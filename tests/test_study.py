@@ -1,5 +1,7 @@
-"""The main job: `activemount study` writes every promised file, valid JSON, an HTML that renders."""
+"""The main job: `activemount study` writes every promised file, valid JSON, an HTML that renders, and a
+report that follows the system given (designs synthesised on it, whatever its file is called)."""
 
+import hashlib
 import json
 import os
 import re
@@ -15,44 +17,285 @@ from activemount.study import SCHEMA_PATH, run_study
 from helpers import BAD, REPO, run_cli
 
 PROMISED = {"report.md", "report.html", "results.json", "ked.png", "decoupling.png", "forces_passive.png",
-            "forces_active.png", "stroke.png"}
+            "active_control.png", "engine_orders.png"}
+DEFAULT = REPO / "systems" / "powertrain_1active_3passive.toml"
+FOUR = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq"]  # the shipped designs' force outputs
 
 
 @pytest.fixture(scope="module")
 def default_study(tmp_path_factory):
-    out = tmp_path_factory.mktemp("study")
+    out = tmp_path_factory.mktemp("study") / "default"
     return run_study(out_dir=out, quiet=True)
+
+
+def _manifest_holds(folder):
+    """Every file of a study folder is the one its results.json lists, byte for byte."""
+    data = json.loads((folder / "results.json").read_text())
+    names = {p.name for p in folder.iterdir()}
+    assert names == set(data["files"]), names ^ set(data["files"])
+    for name, sha in data["file_sha256"].items():
+        assert hashlib.sha256((folder / name).read_bytes()).hexdigest() == sha, name
+    assert data["run_id"] in (folder / "report.md").read_text()
+    return data
 
 
 def test_writes_every_promised_file(default_study):
     files = {p.name for p in default_study.out_dir.iterdir()}
-    assert PROMISED <= files
+    assert PROMISED == files
     for name in PROMISED:
         assert (default_study.out_dir / name).stat().st_size > 1000, name
+    _manifest_holds(default_study.out_dir)
+    leftovers = [p.name for p in default_study.out_dir.parent.iterdir() if p.name.startswith(".default")]
+    assert not leftovers, "no lock file or temporary folder stays behind"
 
 
 def test_results_validate_against_schema(default_study):
     jsonschema = pytest.importorskip("jsonschema")
     data = json.loads((default_study.out_dir / "results.json").read_text())
     jsonschema.validate(data, json.loads(SCHEMA_PATH.read_text()))
+    schema = json.loads(SCHEMA_PATH.read_text())
+    assert set(schema["required"]) == set(data) == set(schema["properties"]), "schema and results.json in step"
+
+
+def _lines(r):
+    return {ln["name"]: ln for ln in r["active_control"]["lines"]}
 
 
 def test_results_are_the_physics(default_study):
     r = default_study.results
-    system = am.load_system(REPO / "systems" / "powertrain_1active_3passive.toml")
+    system = am.load_system(DEFAULT)
     np.testing.assert_allclose([m["natural_frequency_hz"] for m in r["modes"]["complex"]["modes"]],
                                system.modes().natural_frequency_hz, rtol=1e-12)
     assert r["frf"]["max_rel_difference_statespace_vs_direct"] < 1e-6
-    assert r["sinusoidal_optimum"]["reduction_db_band"] > 0
-    assert r["controllers"], "the default system ships controller designs"
+    assert r["controllers"], "the default system has controller designs"
     for c in r["controllers"]:
         assert c["stable"] and c["achieved_norm"] > 0
+    a = r["active_control"]
+    # one objective and one band for every line: the shipped designs' four forces over their 15-50 Hz
+    assert a["objective"] == FOUR and a["band_hz"] == [15.0, 50.0] and a["band_source"] == "designs"
+    assert [ln["kind"] for ln in a["lines"]][:2] == ["passive", "bound"]
+    bound = _lines(r)["bound within the limits"]
+    for ln in a["lines"]:
+        if ln["kind"] == "controller":
+            # a controller within the limits is one feasible input at each frequency: never beyond the bound
+            assert ln["violations"] == [] and ln["reduction_db"] < bound["reduction_db"]
+            assert ln["peak_stroke_m"]["engine_u"] <= ln["stroke_limit_m"]["engine_u"]
+            assert ln["cavitation_margin_pa"]["engine_u"] > 0
 
 
-def test_report_mentions_the_key_content(default_study):
+def _band_reduction(system, K, objective, band, T0):
+    """Band reduction of a controller from control.interconnect (independent of the study's evaluation)."""
+    import control
+
+    loop = control.interconnect([system.plant(), K], inplist=["T"], outlist=objective, inputs=["T"],
+                                outputs=objective, check_unused=False)
+    f = np.linspace(band[0], band[1], 801)
+    Hcl = np.asarray(loop(2j * np.pi * f)).reshape(len(objective), f.size) * T0
+    Hol = np.asarray(system.frf(f, outputs=objective, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
+    return 10 * np.log10(np.sum(np.abs(Hol) ** 2) / np.sum(np.abs(Hcl) ** 2))
+
+
+def test_active_control_lines_against_independent_computations(default_study):
+    r = default_study.results
+    a = r["active_control"]
+    system = am.load_system(DEFAULT)
+    T0, band = a["torque_nm"], tuple(a["band_hz"])
+    lines = _lines(r)
+    # the bound: the least-squares optimum within the device limits, which is the sinusoidal optimum
+    f = np.linspace(*band, 801)
+    ref = am.optimal_sinusoidal_input(system, f, objective=FOUR, torque_nm=T0,
+                                      static_torque_nm=r["settings"]["static_torque_nm"])
+    assert lines["bound within the limits"]["reduction_db"] == pytest.approx(ref.reduction_db_band, abs=1e-9)
+    assert a["unconstrained"]["reduction_db"] > ref.reduction_db_band  # the limits cost something here
+    assert a["unconstrained"]["violations"], "the unconstrained optimum breaks the stroke limit: said in words"
+    # every feedback controller's band reduction from its own interconnection with the plant
+    for d in default_study.design_results:
+        if "T" in d.controller.input_labels:
+            continue  # the 2-DOF controller measures the torque, a plant input: checked in test_feedforward
+        assert lines[d.name]["reduction_db"] == pytest.approx(_band_reduction(system, d.controller, FOUR, band, T0),
+                                                              abs=2e-3), d.name
+
+
+def test_results_keep_the_spectra_the_plots_show(default_study):
+    r = default_study.results
+    system = am.load_system(DEFAULT)
+    sp = r["frf"]["spectra"]
+    f = np.array(sp["f_hz"])
+    H = np.array(sp["direct_n"]["re"]) + 1j * np.array(sp["direct_n"]["im"])
+    ref = np.asarray(system.frf(f, outputs=r["frf"]["outputs"], inputs=["T"], method="direct").frdata)[:, 0, :]
+    np.testing.assert_allclose(H, ref * r["settings"]["torque_nm"], rtol=1e-12)
+    rss = np.sqrt(np.sum(np.abs(H[:3]) ** 2, axis=0))
+    np.testing.assert_allclose(sp["per_mount_rss_direct_n"]["engine"], rss, rtol=1e-12)
+    dec = system.decoupling(f)
+    np.testing.assert_allclose(r["decoupling"]["response"]["tra_share_percent"], dec.tra_share, rtol=1e-10)
+    # the active-control figure's curves: passive from the plant, each controller's ratio to it, strokes
+    a = r["active_control"]
+    T0 = a["torque_nm"]
+    passive = a["lines"][0]["spectra"]
+    fw = np.array(passive["f_hz"])
+    Hp = np.asarray(system.frf(fw, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
+    np.testing.assert_allclose(passive["cost_n2"], np.sum(np.abs(Hp) ** 2, axis=0), rtol=1e-10)
+    for ln in a["lines"][1:]:
+        sp = ln["spectra"]
+        assert len(sp["cost_n2"]) == len(sp["f_hz"]) and set(sp["stroke_m"]) == {"engine_u"}
+        assert np.max(sp["stroke_m"]["engine_u"]) <= ln["peak_stroke_m"]["engine_u"] * (1 + 1e-3)
+        if ln["kind"] == "controller":
+            np.testing.assert_allclose(sp["amplification_db"],
+                                       10 * np.log10(np.array(sp["cost_n2"]) / np.array(passive["cost_n2"])),
+                                       atol=1e-9)
+            # the judged worst amplification (refined grid) is at least what the plotted grid shows
+            assert ln["worst_amplification_db"] >= np.max(sp["amplification_db"]) - 1e-9
+
+
+def test_engine_orders_follow_the_engine_and_the_plant(default_study):
+    import control
+
+    r = default_study.results
+    e = r["engine_orders"]
+    system = am.load_system(DEFAULT)
+    engine = am.engine.inline_four()
+    rpm = np.array(e["rpm"])
+    assert rpm[0] == 600.0 and rpm[-1] == 6000.0 and e["objective"] == FOUR
+    for o in e["orders"]:
+        f = o["order"] * rpm / 60
+        H = np.asarray(system.frf(f, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :]
+        H = H * engine.amplitude_nm(o["order"], rpm)
+        np.testing.assert_allclose(o["lines"]["passive"]["cost_n2"], np.sum(np.abs(H) ** 2, axis=0), rtol=1e-9)
+        bound = np.array(o["lines"]["bound within the limits"]["cost_n2"])
+        # the converged FxLMS (stroke projected) is the stroke-limited bound; here no other limit binds
+        np.testing.assert_allclose(o["lines"]["FxLMS (converged)"]["cost_n2"], bound, rtol=1e-6)
+        for name, ln in o["lines"].items():
+            assert np.all(np.array(ln["cost_n2"]) >= bound * (1 - 1e-9)), name  # nothing beats the bound
+        cyc = np.array(o["convergence_cycles"], float)
+        assert np.all(np.isfinite(cyc)) and np.all(cyc >= 0)
+    # a controller closed at the order frequency: the same forces as its loop from control.interconnect
+    d = next(d for d in default_study.design_results if d.name == "powertrain H-infinity")
+    loop = control.interconnect([system.plant(), d.controller], inplist=["T"], outlist=FOUR, inputs=["T"],
+                                outputs=FOUR, check_unused=False)
+    f = 2.0 * rpm / 60
+    Hcl = np.asarray(loop(2j * np.pi * f)).reshape(4, f.size) * engine.amplitude_nm(2.0, rpm)
+    np.testing.assert_allclose(e["orders"][0]["lines"]["powertrain H-infinity"]["cost_n2"],
+                               np.sum(np.abs(Hcl) ** 2, axis=0), rtol=1e-6)
+
+
+def test_figures_draw_every_line_they_name_inside_their_axes(default_study):
+    # legends name only lines drawn, no two lines share a style, and no axis hides a curve
+    import matplotlib.pyplot as plt
+
+    from activemount.comparison import compare_active_control, compare_engine_orders
+
+    system = am.load_system(DEFAULT)
+    designs = default_study.design_results
+    active = compare_active_control(system, designs, objective=FOUR, band_hz=(15.0, 50.0), static_torque_nm=150.0)
+    orders = compare_engine_orders(system, am.engine.inline_four(), np.linspace(600, 6000, 28), designs,
+                                   objective=FOUR, static_torque_nm=150.0)
+    for fig, names in ((active.plot(), [ln.name for ln in active.lines]),
+                       (orders.plot(), list(orders.orders[0]["lines"]))):
+        axes = fig.axes
+        handles, labels = axes[0].get_legend_handles_labels()
+        if not labels:
+            handles, labels = fig.legends[0].legend_handles, [t.get_text() for t in fig.legends[0].get_texts()]
+        assert [lab.split(" (= ")[0] for lab in labels] == names
+        styles = [(h.get_color(), str(h.get_linestyle()), h.get_linewidth()) for h in handles]
+        assert len(set(styles)) == len(styles), "two lines look the same"
+        for ax in axes:
+            lo, hi = ax.get_ylim()
+            for line in ax.get_lines():
+                y = np.asarray(line.get_ydata(), float)
+                y = y[np.isfinite(y)]
+                if y.size:
+                    assert lo <= y.min() + 1e-9 * abs(y.min()) and y.max() <= hi + 1e-9 * abs(y.max()), ax.get_ylabel()
+        plt.close(fig)
+
+
+def test_distinct_controllers_are_kept_apart(default_study):
+    # The retuned H2 and LQG designs have different weights: different controllers, one row and one line each.
+    r = default_study.results
+    assert len(default_study.design_results) == len(r["controllers"]) == 4
+    assert all(c["same_as"] == [] for c in r["controllers"])
+    assert [ln["name"] for ln in r["active_control"]["lines"][2:]] == [c["name"] for c in r["controllers"]]
+    w = 2j * np.pi * np.geomspace(1.0, 200.0, 50)
+    lqg = next(d for d in default_study.design_results if d.objective == "lqg")
+    h2d = next(d for d in default_study.design_results if d.name == "powertrain H2")
+    a, b = np.asarray(lqg.controller(w)).ravel(), np.asarray(h2d.controller(w)).ravel()
+    assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))
+
+
+@pytest.mark.timeout(300)
+def test_identical_designs_are_designed_once_merged_and_said_so(tmp_path, monkeypatch):
+    import activemount.study as study
+    from activemount.io import design as design_io
+
+    # the same design content under two names: one synthesis, one line and one row, both names in the report
+    text = (REPO / "designs" / "powertrain_hinf.toml").read_text().replace("../systems/", f"{REPO}/systems/")
+    (tmp_path / "a.toml").write_text(text)
+    renamed = text.replace('name = "powertrain H-infinity"', 'name = "the same, renamed"')
+    assert renamed != text
+    (tmp_path / "b.toml").write_text(renamed)
+    calls = []
+    run = design_io.Design.run
+    monkeypatch.setattr(design_io.Design, "run", lambda self, *a, **k: calls.append(self.name) or run(self, *a, **k))
+    monkeypatch.setattr(study, "_DESIGN_CACHE", {})
+    res = run_study(DEFAULT, tmp_path / "s", designs=[tmp_path / "a.toml", tmp_path / "b.toml"], quiet=True)
+    assert calls == ["powertrain H-infinity"], "the second design has the same content: not synthesised again"
+    (c,) = res.results["controllers"]
+    assert c["same_as"] == c["same_content"] == ["the same, renamed"]
+    names = [ln["name"] for ln in res.results["active_control"]["lines"]]
+    assert names == ["passive", "bound within the limits", "powertrain H-infinity"]
+    md = (res.out_dir / "report.md").read_text()
+    assert "the same, renamed has the same design content as powertrain H-infinity" in md
+    assert "| powertrain H-infinity = the same, renamed |" in md
+    # a later study of the same system in this process reuses the design; another plant does not
+    run_study(DEFAULT, tmp_path / "t", designs=[tmp_path / "a.toml"], quiet=True)
+    assert len(calls) == 1
+    run_study(_softer_front(tmp_path), tmp_path / "u", designs=[tmp_path / "a.toml"], quiet=True)
+    assert len(calls) == 2
+
+
+@pytest.mark.timeout(300)
+def test_generic_designs_judge_every_transmitted_force_over_the_default_band(tmp_path):
+    # an active mount no shipped design names: generic designs, whose objective is every transmitted force
+    text = DEFAULT.read_text().replace('name = "engine"', 'name = "motor"', 1)
+    assert text != DEFAULT.read_text()
+    (tmp_path / "motor.toml").write_text(text)
+    r = run_study(tmp_path / "motor.toml", tmp_path / "s", quiet=True).results
+    a = r["active_control"]
+    assert r["designs"]["source"] == "generic"
+    assert a["objective"] == am.active_input.force_outputs(am.load_system(tmp_path / "motor.toml"))
+    assert len(a["objective"]) == 12
+    assert a["band_hz"] == [5.0, 50.0] and a["band_source"] == "default"
+    assert [ln["kind"] for ln in a["lines"]].count("controller") == len(r["controllers"]) >= 1
+    assert r["engine_orders"]["objective"] == a["objective"]
+
+
+def test_band_and_objective_are_stated_and_follow_the_options(tmp_path):
+    # --band-hz given: every line on that band, said so; the objective stays the designs'
+    r = run_study(DEFAULT, tmp_path / "g", band_hz=(20.0, 40.0), designs=[REPO / "designs" / "powertrain_h2.toml"],
+                  quiet=True).results
+    a = r["active_control"]
+    assert a["band_hz"] == [20.0, 40.0] and a["band_source"] == "given" and a["objective"] == FOUR
+    assert r["settings"]["band_hz"] == [20.0, 40.0]
+    md = (tmp_path / "g" / "report.md").read_text()
+    assert "the band 20-40 Hz (given with --band-hz)" in md
+    assert "the objective is the sum of |F|^2 over engine_Fr, transmission_Fr, front_Fq, rear_Fq" in md
+
+
+def test_report_has_what_a_mounting_system_designer_needs(default_study):
     md = (default_study.out_dir / "report.md").read_text()
-    for needle in ("Eigensolutions", "TRA direction", "Transmitted forces", "Active control", "achieved norm"):
-        assert needle in md
+    for needle in ("## Mounts", "## Static deflection", "## Requirements", "Eigensolutions", "TRA direction",
+                   "Transmitted forces", "Active control", "achieved norm", "Default rule:",
+                   "active-hydraulic (active_mount_D)"):
+        assert needle in md, needle
+    # the pitch mode's move from static rates to the complex mode is explained with its numbers
+    r = default_study.results
+    shift = next(n for n in r["notes"] if n["topic"] == "frequency shift")
+    v = shift["values"]
+    assert v["dominant_dof"] == "ry" and v["element"] == "engine_r"
+    assert v["static_rates_hz"] == pytest.approx(r["modes"]["real"]["modes"][5]["natural_frequency_hz"])
+    assert abs(v["real_at_complex_rates_hz"] - v["complex_hz"]) < 0.01 * v["complex_hz"]
+    assert f"{v['static_rates_hz']:.1f} Hz with static rates but {v['complex_hz']:.1f} Hz" in md
+    neg = [n for n in r["notes"] if n["topic"] == "negative kinetic energy"]
+    assert neg and all(n["values"]["own_term_percent"] >= 0 for n in neg)
     html = (default_study.out_dir / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 5 and "<table>" in html
     assert not re.search(r'src="(?!data:)', html), "the HTML must be self-contained"
@@ -97,8 +340,13 @@ def test_cli_study_user_system_without_active_mount(tmp_path, capsys):
                            str(tmp_path / "s"), "--quiet")
     assert rc == 0, err
     data = json.loads((tmp_path / "s" / "results.json").read_text())
-    assert data["sinusoidal_optimum"] is None and data["controllers"] == []
-    assert "forces_active.png" not in data["files"]
+    assert data["active_control"] is None and data["controllers"] == []
+    assert data["designs"]["source"] == "none" and data["settings"]["band_source"] == "default"
+    assert "active_control.png" not in data["files"] and "engine_orders.png" in data["files"]
+    o2, _o4 = data["engine_orders"]["orders"]
+    assert list(o2["lines"]) == ["passive"] and o2["convergence_cycles"] == []
+    md = (tmp_path / "s" / "report.md").read_text()
+    assert "The system has no active mount." in md and "## Engine orders" in md
 
 
 @pytest.mark.parametrize("content, match", [b[1:] for b in BAD[:6]], ids=[b[0] for b in BAD[:6]])
@@ -118,7 +366,7 @@ def test_default_designs_measure_the_active_axis_force_for_any_mount_name():
 
     from activemount.study import default_design_specs
 
-    s = am.load_system(REPO / "systems" / "powertrain_1active_3passive.toml")
+    s = am.load_system(DEFAULT)
     s = dataclasses.replace(s, mounts=(dataclasses.replace(s.mounts[0], name="engine_right"),) + s.mounts[1:])
     (u, e), = s.active_inputs
     assert s.element_names[e] == "engine_right_r"
@@ -131,3 +379,306 @@ def test_frf_grid_must_cover_the_band(tmp_path):
     with pytest.raises(am.errors.ParameterError, match=r"'f_max_hz' = 40 .*>= 50"):
         run_study(out_dir=tmp_path / "s", quiet=True, f_max_hz=40.0)
     assert not (tmp_path / "s").exists()
+
+
+# ----------------------------------------------------------------- designs follow the system studied
+def _softer_front(tmp_path):
+    text = DEFAULT.read_text().replace("stiffness = [80e3, 80e3, 100e3]", "stiffness = [50e3, 50e3, 60e3]", 1)
+    assert text != DEFAULT.read_text()
+    p = tmp_path / "softer_front.toml"
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.timeout(300)
+def test_design_file_is_synthesised_on_the_system_given(tmp_path):
+    # The shipped H-infinity design was written for the default system; studied with a softer front mount,
+    # the controlled curve must follow the softer system (roll peak lower), not the design file's own system.
+    soft = _softer_front(tmp_path)
+    res = run_study(soft, tmp_path / "s", designs=[REPO / "designs" / "powertrain_hinf.toml"], quiet=True)
+    r = res.results
+    system = am.load_system(soft)
+    roll_soft = system.modes().natural_frequency_hz[system.modes().roll_mode]
+    roll_default = am.load_system(DEFAULT).modes().natural_frequency_hz[0]
+    assert roll_default - roll_soft > 0.5
+    (d,) = res.design_results
+    # designed on the softer plant: its generalized plant's physical plant is that system's plant
+    np.testing.assert_array_equal(np.asarray(d.generalized_plant.plant.A), np.asarray(system.plant().A))
+    passive_line, _bound, line = r["active_control"]["lines"]
+    f = np.array(line["spectra"]["f_hz"])
+    passive = np.array(passive_line["spectra"]["cost_n2"])
+    controlled = np.array(line["spectra"]["cost_n2"])
+    low = f < 12.0
+    f_peak_passive, f_peak_controlled = f[low][np.argmax(passive[low])], f[low][np.argmax(controlled[low])]
+    assert abs(f_peak_passive - roll_soft) < 0.3
+    assert abs(f_peak_controlled - f_peak_passive) < 0.3 and abs(f_peak_controlled - roll_default) > 0.5
+    assert r["designs"]["source"] == "files"
+    assert "powertrain_hinf.toml, written for system file powertrain_1active_3passive.toml): its weights and " \
+        "signals applied to" in r["designs"]["notes"][0]
+    md = (res.out_dir / "report.md").read_text()
+    assert "the controller synthesised on" in md
+
+
+def test_design_that_does_not_fit_the_system_is_a_clear_error(tmp_path, capsys):
+    out = tmp_path / "s"
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--design",
+                          str(REPO / "designs" / "powertrain_hinf.toml"), "--out", str(out), "--quiet")
+    assert rc == 2 and err.count("\n") == 1, err
+    assert "cannot be applied to the system pendulum_3mount" in err and "'engine_u' (u)" in err
+    assert not out.exists()
+    rc, _o, err = run_cli(capsys, "study", "--design", str(REPO / "designs" / "sdof_hinf.toml"), "--out", str(out),
+                          "--quiet")
+    assert rc == 2 and "not a mounting system" in err and not out.exists()
+
+
+def _comparable(data):
+    """A study's results without what legitimately differs between runs (ids, paths, timings)."""
+    data = json.loads(json.dumps(data))
+    for k in ("run_id", "file_sha256"):
+        data.pop(k)
+    data["system"].pop("file")
+    data["system"].pop("shipped")  # whether the file is the shipped one: the report says so
+    if data["requirements"] is not None:
+        data["requirements"].pop("source")  # the system file's path: its requirements are in it
+    for c in data["controllers"]:
+        c.pop("solve_time_s")
+        c.pop("info", None)
+    return data
+
+
+@pytest.mark.timeout(600)
+def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tmp_path, monkeypatch):
+    import activemount.study as study
+
+    # default, the repository path, an unchanged copy elsewhere: one rule for the designs, the same study
+    copy = tmp_path / "elsewhere" / "my_powertrain.toml"
+    copy.parent.mkdir()
+    copy.write_text(DEFAULT.read_text())
+    monkeypatch.setattr(study, "_DESIGN_CACHE", {})  # each study synthesises its own controllers
+    by_path = run_study(DEFAULT, tmp_path / "a", quiet=True).results
+    monkeypatch.setattr(study, "_DESIGN_CACHE", {})
+    by_copy = run_study(copy, tmp_path / "b", quiet=True).results
+    a, b, c = _comparable(default_study.results), _comparable(by_path), _comparable(by_copy)
+    assert a["designs"]["source"] == b["designs"]["source"] == c["designs"]["source"] == "shipped"
+    c["system"]["name"] = a["system"]["name"]  # the copy is named after its file
+    c["designs"]["notes"] = [n.replace("my_powertrain", a["system"]["name"]) for n in c["designs"]["notes"]]
+    assert a == b
+    assert json.dumps(a, sort_keys=True) == json.dumps(c, sort_keys=True).replace("my_powertrain",
+                                                                                   a["system"]["name"])
+
+
+# ----------------------------------------------------------------- requirements
+REQUIREMENTS = """
+[static]
+torque_nm = 150.0
+
+[[requirements]]
+quantity = "frequency"
+mode = "z"
+lower = 5.0
+upper = 7.0
+
+[[requirements]]
+quantity = "frequency"
+mode = "roll"
+lower = 7.0
+upper = 10.0
+
+[[requirements]]
+quantity = "tra_angle"
+upper = 10.0
+
+[[requirements]]
+quantity = "static_deflection"
+upper = 8.0
+
+[[requirements]]
+quantity = "damping_ratio"
+mode = "ry"
+lower = 0.05
+"""
+
+
+@pytest.mark.timeout(300)
+def test_requirements_file_is_checked_with_pass_and_fail(tmp_path, capsys):
+    req = tmp_path / "req.toml"
+    req.write_text(REQUIREMENTS)
+    rc, out, err = run_cli(capsys, "study", str(REPO / "systems" / "transverse_4mount.toml"), "--requirements",
+                           str(req), "--out", str(tmp_path / "s"), "--quiet")
+    assert rc == 0, err
+    data = json.loads((tmp_path / "s" / "results.json").read_text())
+    checks = {c["key"]: c for c in data["requirements"]["checks"]}
+    system = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+    real, cplx = system.modes("real"), system.modes("complex")
+    z = int(np.argmax(real.ked[2]))
+    assert checks["frequency[z]"]["value_static"] == pytest.approx(real.natural_frequency_hz[z], rel=1e-12)
+    assert checks["frequency[z]"]["pass_static"] is bool(5.0 <= real.natural_frequency_hz[z] <= 7.0)
+    assert checks["tra_angle"]["value_complex"] == pytest.approx(cplx.tra_alignment_deg, rel=1e-12)
+    assert checks["damping_ratio[ry]"]["value_static"] is None and checks["damping_ratio[ry]"]["pass_static"] is None
+    assert data["settings"]["static_torque_nm"] == 150.0
+    assert "requirements:" in out and "of 5 met" in out
+    md = (tmp_path / "s" / "report.md").read_text()
+    assert "| 5 <= frequency of mode z <= 7 Hz |" in md and ("FAIL" in md or "pass" in md)
+
+
+@pytest.mark.timeout(300)
+def test_optimised_system_file_is_studied_against_the_optimisation_constraints(tmp_path, capsys):
+    # optimize --system-out writes the constraints as the file's requirements; the study's static-rate values
+    # (single-system modes) equal the optimiser's (batched engine): two computations of the same quantities
+    sysfile = tmp_path / "optimised.toml"
+    rc = am.cli.main(["optimize", str(REPO / "designs" / "layout_optimisation.toml"), "--starts", "1", "--json",
+                      "--system-out", str(sysfile)])
+    opt = json.loads(capsys.readouterr().out)
+    assert rc in (0, 1)
+    rc, _out, err = run_cli(capsys, "study", str(sysfile), "--out", str(tmp_path / "s"), "--quiet")
+    assert rc == 0, err
+    data = json.loads((tmp_path / "s" / "results.json").read_text())
+    checks = {c["key"]: c for c in data["requirements"]["checks"]}
+    assert set(checks) == set(opt["constraints"])
+    for key, value in opt["constraints"].items():
+        assert checks[key]["value_static"] == pytest.approx(value, rel=1e-6, abs=1e-9), key
+    assert data["settings"]["static_torque_nm"] == 150.0
+
+
+# ----------------------------------------------------------------- the output folder
+def test_folder_holding_other_files_is_refused_before_work(tmp_path, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("my notes")
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out", str(out),
+                          "--quiet")
+    assert rc == 2 and "notes.txt" in err and "which no study wrote" in err
+    assert [p.name for p in out.iterdir()] == ["notes.txt"]
+
+
+def test_a_study_replaces_a_previous_one_completely(tmp_path):
+    out = tmp_path / "s"
+    first = run_study(REPO / "systems" / "transverse_4mount.toml", out, quiet=True).results
+    second = run_study(REPO / "systems" / "pendulum_3mount.toml", out, quiet=True).results
+    data = _manifest_holds(out)
+    assert data["run_id"] == second["run_id"] != first["run_id"]
+    assert data["system"]["name"] == "pendulum_3mount"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "nothing left beside the folder"
+
+
+def test_disk_full_names_the_path_and_keeps_the_previous_study(tmp_path, capsys, monkeypatch):
+    import errno
+
+    import activemount.plotting
+
+    out = tmp_path / "s"
+    run_study(REPO / "systems" / "pendulum_3mount.toml", out, quiet=True)
+    before = _manifest_holds(out)
+
+    def full(fig, path, dpi=130):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(activemount.plotting, "save_figure", full)
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out", str(out),
+                          "--quiet")
+    assert rc == 2 and err.count("\n") == 1, err
+    assert f"{out / 'ked.png'}: cannot write the study (No space left on device)" in err and "None" not in err
+    assert _manifest_holds(out)["run_id"] == before["run_id"], "the previous study is intact"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "the temporary folder is removed"
+
+
+def test_unwritable_place_names_the_path(tmp_path, capsys, monkeypatch):
+    import errno
+
+    import activemount.study as study
+
+    def denied(path, *a, **k):
+        raise PermissionError(errno.EACCES, "Permission denied", str(path))
+
+    monkeypatch.setattr(study.os, "mkdir", denied)
+    rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out",
+                          str(tmp_path / "s"), "--quiet")
+    assert rc == 2 and "Permission denied" in err and str(tmp_path) in err and "None" not in err
+
+
+def test_a_folder_another_study_holds_is_a_clear_error(tmp_path, capsys):
+    fcntl = pytest.importorskip("fcntl")
+    out = tmp_path / "s"
+    lock = tmp_path / ".s.lock"
+    with open(lock, "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fh.write("4242\n")
+        fh.flush()
+        rc, _o, err = run_cli(capsys, "study", str(REPO / "systems" / "pendulum_3mount.toml"), "--out", str(out),
+                              "--quiet")
+    assert rc == 2 and err.count("\n") == 1
+    assert f"{out}: another study (pid 4242) is writing this folder" in err
+    assert not out.exists()
+
+
+def _study_process(out, system="powertrain_1active_3passive"):
+    env = dict(os.environ, PYTHONPATH=str(REPO))
+    return subprocess.Popen([os.sys.executable, "-m", "activemount", "study", system, "--out", str(out), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+
+@pytest.mark.timeout(600)
+def test_two_concurrent_studies_into_one_folder_never_mix_files(tmp_path):
+    out = tmp_path / "s"
+    procs = [_study_process(out), _study_process(out, "transverse_4mount")]
+    results = [(p.wait(timeout=500), p.stdout.read(), p.stderr.read()) for p in procs]
+    codes = sorted(rc for rc, _, _ in results)
+    assert codes in ([0, 0], [0, 2]), results
+    for rc, _o, err in results:
+        if rc == 2:
+            assert "another study (pid" in err and err.count("\n") == 1, err
+    data = _manifest_holds(out)
+    assert data["system"]["name"] in ("powertrain_1active_3passive", "transverse_4mount")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"]
+
+
+def _wait_for(cond, proc, timeout=300.0):
+    import time
+
+    t0 = time.monotonic()
+    while not cond():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() - t0 < timeout, "timed out"
+        time.sleep(0.05)
+
+
+@pytest.mark.timeout(600)
+def test_a_killed_study_leaves_the_previous_result_or_nothing(tmp_path):
+    import signal
+
+    out = tmp_path / "s"
+    # nothing before: a study killed while writing its files leaves no folder that looks like a study
+    # (or, had it finished just before the kill, a complete one)
+    p = _study_process(out)
+    _wait_for(lambda: any(tmp_path.glob(f".s.tmp-{p.pid}-*/ked.png")), p)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=60)
+    assert not out.exists() or _manifest_holds(out)
+    shutil.rmtree(out, ignore_errors=True)
+    # a previous study: intact after a kill in the middle of the next one
+    run_study(REPO / "systems" / "pendulum_3mount.toml", out, quiet=True)  # also clears the killed run's leftovers
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"]
+    before = _manifest_holds(out)
+    p = _study_process(out)
+    _wait_for(lambda: any(tmp_path.glob(f".s.tmp-{p.pid}-*/ked.png")), p)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=60)
+    after = _manifest_holds(out)  # the previous study, or the next one complete: never a mixture
+    assert after["run_id"] == before["run_id"] or after["system"]["name"] == "powertrain_1active_3passive"
+    # SIGTERM while it computes: the study removes its temporary folder and leaves the folder as it was
+    before = after
+    p = _study_process(out)
+    _wait_for(lambda: any(tmp_path.glob(f".s.tmp-{p.pid}-*")), p)  # this run's, not a killed one's leftovers
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(timeout=60) == 128 + signal.SIGTERM
+    assert _manifest_holds(out)["run_id"] == before["run_id"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s"], "no temporary folder or lock left"
+
+
+def test_mode_assignment_margin_is_reported(default_study):
+    # the complex modes' pairing with the real modes: its MAC and margin per mode, in results.json and the report
+    cx = default_study.results["modes"]["complex"]
+    ref = am.load_system(DEFAULT).modes()
+    np.testing.assert_allclose([m["assignment_margin"] for m in cx["modes"]], ref.assignment_margin, rtol=1e-12)
+    md = (default_study.out_dir / "report.md").read_text()
+    assert "| MAC to real mode | margin |" in md and "Smallest margin" in md

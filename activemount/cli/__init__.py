@@ -31,6 +31,12 @@ EXIT_INTERRUPTED = 130
 #: Exit status after SIGTERM (128 + SIGTERM).
 EXIT_TERMINATED = 143
 
+#: What ``activemount --help`` says first.
+DESCRIPTION = ("Passive and active engine mounts and 6-DOF powertrain mounting systems: modes and decoupling, "
+               "transmitted forces, controller design, layout optimisation and robustness sweeps. Start with "
+               "'activemount study' (a full report on the shipped powertrain with an active mount) or "
+               "'activemount study SYSTEM.toml'; 'activemount COMMAND --help' describes each command.")
+
 #: Modules (relative to this package) that each register one or more commands.
 COMMAND_MODULES = ["stiffness", "system", "fit", "design", "study", "simulate", "sweep", "control", "export"]
 
@@ -42,7 +48,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser():
-    parser = _Parser(prog="activemount", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="activemount", description=DESCRIPTION)
     from .. import __version__
 
     parser.add_argument("--version", action="version", version=f"activemount {__version__}")

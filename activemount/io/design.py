@@ -444,8 +444,15 @@ class Design:
 
         return SystemDevice(system)
 
-    def run(self):
+    def run(self, plant=None, *, device=None):
         """Synthesize: returns the :class:`DesignResult`, with the device attached for a system's plant.
+
+        ``plant`` (a ``control.StateSpace`` with the design's signal names) is
+        the plant to design for; default the design's own plant source, whose
+        device (:meth:`device`) is then attached.  With another ``plant``,
+        ``device`` is that plant's device (a
+        :class:`~activemount.synthesis.device.SystemDevice` or ``None``): the
+        design file's own system is not the plant's.
 
         ``timeout_s`` bounds the whole design: every solver call (both routes
         of ``method = "auto"``, both Riccati equations of LQG) shares one
@@ -456,7 +463,7 @@ class Design:
         from ..synthesis.synthesize import h2, hinf
 
         with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):
-            gp = self.generalized_plant()
+            gp = self.generalized_plant(plant)
             common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
             opts = dict(self.options)
             opts.pop("scaling", None)
@@ -473,7 +480,7 @@ class Design:
                 if str(exc).startswith(str(self.path)):
                     raise
                 raise type(exc)(f"{self.path}: {exc}") from None
-        res.device = self.device()
+        res.device = self.device() if plant is None else device
         return res
 
 
