@@ -10,6 +10,7 @@ within the backoff of the optimum.
 
 from __future__ import annotations
 
+import control
 import cvxpy as cp
 import numpy as np
 import pytest
@@ -66,3 +67,32 @@ def test_reconstruction_meets_its_level(monkeypatch, fallback):
     assert res.stable
     assert res.achieved_norm <= res.claimed_norm * (1 + 1e-6)
     assert res.achieved_norm >= res.info["gamma_optimal"] * (1 - 1e-4)  # no controller beats the optimum
+
+
+def test_level_set_by_a_resonance_no_input_reaches_is_degenerate():
+    # z1 = x1 of a resonator driven by w alone (u does not enter it), z2 = u: every controller leaves
+    # z1 as it is, so the optimum is the resonator's peak, 1 / (2 zeta wn^2 sqrt(1 - zeta^2)) at
+    # wn sqrt(1 - 2 zeta^2) (a closed form), and the level does not determine the controller.
+    wn, zeta = 2 * np.pi * 7.0, 0.05
+    A = np.array([[0.0, 1.0], [-wn**2, -2 * zeta * wn]])
+    B = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])  # inputs w1, w2 (sensor noise), u
+    C = np.array([[1.0, 0.0], [0.0, 0.0], [1.0, 0.0]])  # outputs z1, z2 = u, y = x1 + w2
+    D = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1e-3], [0.0, 1e-6, 0.0]])
+    P = control.ss(A, B, C, D)
+    peak = 1 / (2 * zeta * wn**2 * np.sqrt(1 - zeta**2))
+    out = lmi.level_degeneracy(P, 1, 1, peak)
+    assert out["degenerate_level"] and out["level_bound_side"] == "control"
+    assert out["level_bound"] == pytest.approx(peak, rel=1e-6)
+    assert out["level_bound_hz"] == pytest.approx(wn * np.sqrt(1 - 2 * zeta**2) / (2 * np.pi), rel=1e-4)
+    # Above the bound by more than the tolerance: the controller would shape the peak.
+    assert not lmi.level_degeneracy(P, 1, 1, 1.01 * peak)["degenerate_level"]
+
+
+@pytest.mark.parametrize("a", [0.5, 2.0])
+def test_dgkf_optimum_is_not_degenerate(a):
+    # The scalar DGKF problem's optimum a + sqrt(a^2 + 2) is set by the coupling of the two Riccati
+    # solutions, not by a frequency out of the input's reach.
+    P, gamma_opt, _ = dgkf_scalar(a)
+    out = lmi.level_degeneracy(P, 1, 1, gamma_opt)
+    assert not out["degenerate_level"]
+    assert out["level_bound"] < gamma_opt * (1 - lmi.DEGENERACY_RTOL)
