@@ -86,7 +86,9 @@ def _mounts(S, res):
                    "axes p, q, r from the Euler \"xyz\" angles; static rates k(0) and dIm K/d omega at 0 Hz, dynamic "
                    f"stiffness |K| and loss angle at the band edges. Active inputs: "
                    f"{', '.join(res['system']['active_inputs']) or 'none'}."
-              + (f" Inertia-track resonance: {'; '.join(tracks)}." if tracks else "")))
+              + (f" Inertia-track resonance of the mount alone, its ends held: {'; '.join(tracks)} (in the "
+                 "powertrain the fluid mode couples with the rigid-body modes: see the mount-internal modes under "
+                 "Eigensolutions)." if tracks else "")))
     S.append(("table", (head, rows)))
 
 

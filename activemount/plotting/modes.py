@@ -80,6 +80,7 @@ def plot_decoupling(result, ax=None):
     ax.set_ylabel("roll about TRA (% of KE)")
     ax.set_ylim(0, 105)
     ax.grid(True, alpha=0.3)
+    ax.set_title("Torque response: share of its kinetic energy in rotation about the TRA", fontsize=10)
     return fig
 
 
