@@ -16,6 +16,7 @@ Run: python benchmarks/bench_study.py [--rounds 3]
 from __future__ import annotations
 
 import argparse
+import itertools
 import tempfile
 import time
 from pathlib import Path
@@ -48,7 +49,7 @@ class _Timer(study_mod.Progress):
 
 def main(rounds=3):
     tmp = Path(tempfile.mkdtemp(prefix="bench-study-"))
-    runs = iter(range(10**6))
+    runs = itertools.count()
 
     def study():
         return am.run_study(None, tmp / f"s{next(runs)}", quiet=True)

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from _synthesis_problems import PROBLEMS, dgkf_scalar
 
-from activemount.synthesis import hinf, lmi, run_bounded
+from activemount.synthesis import hinf, hinf_norm, lmi, lower_lft, run_bounded
 from activemount.synthesis.synthesize import prepare
 
 
@@ -96,3 +96,17 @@ def test_dgkf_optimum_is_not_degenerate(a):
     out = lmi.level_degeneracy(P, 1, 1, gamma_opt)
     assert not out["degenerate_level"]
     assert out["level_bound"] < gamma_opt * (1 - lmi.DEGENERACY_RTOL)
+
+
+@pytest.mark.parametrize("a", [0.5, 2.0])
+def test_cvxpy_route_reaches_the_scalar_dgkf_optimum(a):
+    # Another solver name sends the same cone programs through cvxpy (here SCS): the closed-form optimum
+    # a + sqrt(a^2 + 2) again, and a controller that meets its level on the closed loop.
+    P, gamma_opt, _ = dgkf_scalar(a)
+    out = lmi.hinf_lmi(P, 1, 1, solver="SCS")
+    assert out["solver"] == "SCS"
+    assert out["gamma_optimal"] == pytest.approx(gamma_opt, rel=1e-5)
+    K = control.ss(out["Ak"], out["Bk"], out["Ck"], out["Dk"])
+    cl = control.ss(*lower_lft(P, K, 1, 1))
+    assert np.all(np.linalg.eigvals(cl.A).real < 0)
+    assert hinf_norm(cl) <= out["gamma"] * (1 + 1e-6)

@@ -458,8 +458,6 @@ def _frequency_scale(A):
     return float(2.0 ** np.round(np.log2(np.sqrt(lam.min() * lam.max()))))
 
 
-
-
 # ------------------------------------------------------------------ coordinates
 def _minimal(A, B, C, D):
     """Minimal realization by slycot ``tb01pd`` (orthogonal staircase), kept if its error is negligible.
@@ -625,7 +623,7 @@ def _hinf_solve(A, B, C, D, nmeas, ncon, solver, backoff, time_limit):
                           "ill-posed; check the preconditions and the scaling)")
     g_opt, R1, S1 = prog.value(x, "g"), prog.value(x, "R"), prog.value(x, "S")
     t1 = lap("level_s", t1)
-    # 2. Coordinates in which this solution is X = Y = diag(sigma), for the reconstruction.
+    # 2. Coordinates in which this solution's X and Y have equal diagonals, for the reconstruction.
     T = _xy_balance(R1, S1)
     Ar, Br, Cr = _scaled(Ar, Br, Cr, T)
     R1, S1 = R1 / T[:, None] / T[None, :], S1 * T[:, None] * T[None, :]
@@ -784,10 +782,6 @@ def _h2_solve(A, B, C, D, nmeas, ncon, solver, backoff, time_limit):
     # The level solution is a valid (if ill-conditioned) certificate too, in these coordinates.
     candidates = [("level solution (reconstruction skipped)", (A, B, C),
                    {k: v[k].value for k in ("X", "Y", "Ah", "Bh", "Ch")}, 1.0, norm(c_opt))]
-    # The reconstruction in the coordinates of the level solution's balance (the same solve's X, Y).
-    T = _xy_balance(X1, Y1)
-    A, B, C = _scaled(A, B, C, T)
-    X1, Y1 = X1 / T[:, None] / T[None, :], Y1 * T[:, None] * T[None, :]
     rho = 10.0 * max(np.linalg.eigvalsh(_sym(X1))[-1], np.linalg.eigvalsh(_sym(Y1))[-1], 1.0)
     v2, cons, _ = _h2_problem(A, B, C, D, nmeas, ncon)
     level = cp.trace(v2["Q"]) <= c_opt * (1.0 + backoff) ** 2
