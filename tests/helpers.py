@@ -33,14 +33,49 @@ def ss_dynamic_stiffness(sys, f_hz, out=0):
     return H[out, 0] + 1j * w * H[out, 1]
 
 
-def frf_rel_err(a, b, floor=1e-15):
+#: Relative floor (to an input's largest response) below which an output/input pair is round-off only.
+#: A pair that is zero by symmetry is computed as a cancellation of terms no larger than the input's
+#: largest response, so what is left is a few eps (2.2e-16) of that response, amplified at most by the
+#: conditioning of the solve; 1e-10 leaves a factor of about 1e5 for both.  Genuine pairs of the test
+#: systems are 1e-8 of it or more (displacements in m per N m beside forces in N per N m), so none is skipped.
+FRF_ZERO_FLOOR_REL = 1e-10
+
+
+def frf_rel_err(a, b, floor_rel=FRF_ZERO_FLOOR_REL):
     """Largest error of FRF array ``a`` against ``b`` (outputs x inputs x freq), relative to each
-    output/input pair's peak magnitude over the band.  Pairs whose peak is below ``floor`` are zero
-    by symmetry (round-off only) and are skipped."""
+    output/input pair's peak magnitude over the band.
+
+    Pairs whose peak is below ``floor_rel`` times the largest response of the same input (over every output
+    and frequency) are zero up to round-off (zero by symmetry) and are skipped: an absolute floor would
+    depend on the units and size of the system, a relative one on the arithmetic only."""
     a, b = np.asarray(a), np.asarray(b)
     peak = np.max(np.abs(b), axis=2, keepdims=True)
-    mask = np.broadcast_to(peak > floor, b.shape)
+    column = np.max(peak, axis=0, keepdims=True)
+    genuine = (peak > floor_rel * column) & (peak > 0)
+    # A pair skipped as zero in the reference must be zero in the response under test too.
+    peak_a = np.max(np.abs(a), axis=2, keepdims=True)
+    wrong = ~genuine & (peak_a > floor_rel * column)
+    if np.any(wrong):
+        o, i, _ = np.argwhere(wrong)[0]
+        raise AssertionError(f"pair (output {o}, input {i}) is zero in the reference but {peak_a[o, i, 0]:.3g} "
+                             f"in the response under test")
+    mask = np.broadcast_to(genuine, b.shape)
     return float(np.max(np.abs(a - b)[mask] / np.broadcast_to(peak, b.shape)[mask]))
+
+
+def ss_response_roundoff(A, w_rad_s):
+    """Relative round-off of a state-space frequency response ``C (j w I - A)^-1 B + D`` per frequency.
+
+    Solving with ``j w I - A`` by LU carries a relative error of about ``n eps kappa`` (Higham 2002,
+    ch. 9: backward error ``n eps`` with a modest growth factor, times the condition number ``kappa`` of
+    ``j w I - A``); two evaluations of one system in different state coordinates can differ by that much
+    of the response's size.  Tests allow ten times it (the growth factor, the multiplication by ``C`` and
+    ``B``), far below any modelling error.
+    """
+    A = np.asarray(A)
+    n = A.shape[0]
+    kappa = np.array([np.linalg.cond(1j * w * np.eye(n) - A) for w in np.atleast_1d(w_rad_s)])
+    return 10.0 * n * np.finfo(float).eps * kappa
 
 
 def run_cli(capsys, *argv):

@@ -116,9 +116,10 @@ def test_base_frf_equals_the_mass_spring_damper_it_tabulates():
     outs = ["x", "rx", "m0_Fr", "m2_Fp", "m1_bz"]
     a = _resp(tab.frf(F_BAND, outputs=outs, method="direct"))
     b = _resp(msd.frf(F_BAND, outputs=outs, method="statespace"))
-    # m2_Fp is zero by symmetry: round-off of the modal sum leaves 1.7e-14 N/N m there (2e-15 of the
-    # 8.4 N/N m force peak), so pairs below 1e-12 count as zero.
-    assert frf_rel_err(a, b, floor=1e-12) < 1e-8
+    # m2_Fp is zero by symmetry: its round-off (about 1e-15 of the 8.4 N/N m force peak) is skipped by the
+    # relative floor.  The two routes agree to round-off amplified by the dynamic stiffness's condition
+    # number (below 1e5 here): 1e-8 leaves that margin and still fails on any modelling difference.
+    assert frf_rel_err(a, b) < 1e-8
 
 
 def test_base_frf_errors():

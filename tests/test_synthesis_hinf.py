@@ -13,6 +13,8 @@ from activemount.errors import NormMismatchWarning
 from activemount.synthesis import generalized_plant, grid_hinf_norm, hinf, lower_lft
 from activemount.synthesis.result import make_result
 
+from helpers import ss_response_roundoff
+
 METHODS = ["riccati", "lmi"]
 
 
@@ -99,7 +101,11 @@ def test_controller_signals_and_units():
     w = np.geomspace(1.0, 3000.0, 50)
     H1 = control.ss(A, B, C, D)(1j * w)
     H2 = r.closed_loop(1j * w)
-    assert np.max(np.abs(H1 - H2)) <= 1e-7 * np.max(np.abs(H2))
+    # Equal up to the round-off of evaluating the worse-conditioned realization (the physical closed
+    # loop's j w I - A has a condition number up to about 1e8 over this band).
+    tol = np.maximum(ss_response_roundoff(A, w), ss_response_roundoff(r.closed_loop.A, w))
+    err = np.max(np.abs(H1 - H2), axis=(0, 1))
+    assert np.all(err <= tol * np.max(np.abs(H2))), np.max(err / (tol * np.max(np.abs(H2))))
 
 
 def test_mismatch_between_claim_and_achieved_warns():

@@ -39,11 +39,12 @@ def test_elimination_optimum_equals_change_of_variables_optimum(name):
     abcd = tuple(np.asarray(M, float) for M in (P0.A, P0.B, P0.C, P0.D))
     ref = run_bounded(_change_of_variables_optimum, abcd + (gp.nmeas, gp.ncon), timeout_s=120)
     assert out["lmi_form"] == "elimination"
-    # Clarabel ends the elimination form 4.1e-4 above the change-of-variables optimum on the two-mount bar
-    # (0.357512 against 0.357367, at its default and at 1e-10 tolerances alike; a diagonal or Gramian
-    # rescaling of the states did not bring it closer without worse results elsewhere): within half the
-    # backoff, and the claim is checked on the closed loop.
-    assert abs(out["gamma_optimal"] / ref - 1) <= 5e-4, (out["gamma_optimal"], ref)
+    # The requirement, not a measurement: the reconstruction runs at gamma_optimal (1 + backoff), so an
+    # optimal level within half the backoff of the true optimum leaves the reconstruction at least half the
+    # backoff of slack above it (both forms are interior-point solves of degenerate SDPs, accurate to
+    # about sqrt of Clarabel's 1e-8 gap times the solution's scale, Sturm 2000).  The claim is checked on
+    # the closed loop elsewhere.
+    assert abs(out["gamma_optimal"] / ref - 1) <= lmi.DEFAULT_BACKOFF / 2, (out["gamma_optimal"], ref)
     assert out["gamma"] == pytest.approx(out["gamma_optimal"] * (1 + lmi.DEFAULT_BACKOFF), rel=1e-12)
 
 

@@ -615,8 +615,11 @@ def _hinf_solve(A, B, C, D, nmeas, ncon, solver, backoff, time_limit):
     n = Ar.shape[0]
     eps = _EPS * max(1.0, np.linalg.norm(Ar, 2))
     t1 = lap("prepare_s", t0)
-    # 1. The optimal level, in the projected LMIs (R, S and gamma only) with the coupling.
-    prog = _level_program(_elimination_data(Ar, *_split(Ar, Br, Cr, D, nmeas, ncon)), n, eps)
+    # 1. The optimal level, in the projected LMIs (R, S and gamma only) with the coupling, non-strict: the
+    # infimum of the strict LMIs is that of their closure, and a strictness margin here moves the level by
+    # far more than its size (near the optimum X and Y grow without bound: 1e-10 ||A|| cost 1.6e-3 of the
+    # level on the two-mount bar).  The reconstruction below, at the relaxed level, keeps its margin.
+    prog = _level_program(_elimination_data(Ar, *_split(Ar, Br, Cr, D, nmeas, ncon)), n, 0.0)
     x, status1 = prog.solve(solver, remaining())
     if status1 not in ("Solved", "AlmostSolved"):
         raise SolverError(f"{solver} returned status '{status1}' for the optimal level (LMI numerically "
