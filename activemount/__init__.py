@@ -10,13 +10,18 @@ The public API is re-exported here and loaded on first use, so that
 Subpackages: :mod:`~activemount.mounts` (mount blocks), :mod:`~activemount.system`
 (the 6-DOF plant and its analyses), :mod:`~activemount.synthesis` (controllers),
 :mod:`~activemount.sweep` (design at scale), :mod:`~activemount.io` (every file
-format), :mod:`~activemount.plotting`.
+format), :mod:`~activemount.plotting`, :mod:`~activemount.cli` (the command line).
+Every subpackage and public module is an attribute of the package (loaded on
+first use).  Names that moved keep working from their old place with an
+:class:`~activemount.errors.ActiveMountDeprecationWarning`
+(:mod:`activemount.deprecation`).
 """
 
 __version__ = "0.1.0"
 
 from . import errors
 from ._lazy import lazy_exports
+from .deprecation import moved_names
 from .errors import *  # noqa: F403  (light: the exception hierarchy only)
 from .errors import __all__ as _errors_all
 
@@ -28,6 +33,13 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".sweep": [],
     ".io": [],
     ".plotting": [],
+    ".cli": [],
+    ".deprecation": [],
+    ".results": [],
+    ".assessment": [],
+    ".comparison": [],
+    ".reproductions": [],
+    ".report": [],
     ".mounts.stiffness_data": ["StiffnessData"],
     ".mounts.quasilinear": ["estimate_quasilinear"],
     ".mounts.rational": ["fit_rational"],
@@ -47,6 +59,6 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".io.fmu.export": ["export_fmu"],
     ".io.matlab": ["export_mat"],
     ".study": ["run_study"],
-})
+}, deprecated=moved_names(__name__))
 
 __all__ = ["__version__", "errors", *_lazy_all, *_errors_all]

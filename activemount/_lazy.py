@@ -5,6 +5,11 @@ submodule is imported the first time one of its names is looked up.  So
 ``import activemount`` (and the ``activemount`` command's ``--help``) does not
 pay for python-control, SciPy or matplotlib, and ``import activemount.mounts``
 does not pull in the plotting stack.
+
+A package may also keep names that moved elsewhere (``deprecated``, from
+:func:`activemount.deprecation.moved_names`): they resolve at their new home
+with a :class:`DeprecationWarning` on every look-up, and are in neither
+``__all__`` nor ``dir()``.
 """
 
 from __future__ import annotations
@@ -14,7 +19,7 @@ import importlib
 __all__ = ["lazy_exports"]
 
 
-def lazy_exports(package, table):
+def lazy_exports(package, table, deprecated=None):
     """Module ``__getattr__`` and ``__dir__`` for lazily re-exported names.
 
     Parameters
@@ -25,6 +30,10 @@ def lazy_exports(package, table):
         ``{submodule: [name, ...]}`` with ``submodule`` relative to ``package``
         (``".io.system"``).  A direct submodule (``".io"``) is exported
         itself too, under its own name, unless a listed name takes it.
+    deprecated : dict, optional
+        ``{old name: new dotted name}`` of names that moved out of ``package``
+        (:func:`activemount.deprecation.moved_names`); resolved by
+        :func:`activemount.deprecation.resolve_moved`, never cached, not exported.
 
     Returns
     -------
@@ -43,12 +52,18 @@ def lazy_exports(package, table):
         # A function named like its module (synthesis.lqg.lqg) wins over the module.
         if sub.count(".") == 1 and sub[1:] not in where:
             where[sub[1:]] = (sub, None)
+    deprecated = dict(deprecated or {})
+    if both := sorted(set(deprecated) & set(where)):
+        raise ValueError(f"{package}: names {both} are both exported and deprecated")
 
     def getattr_(name):
-        try:
-            sub, attr = where[name]
-        except KeyError:
-            raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
+        if name not in where:
+            if name in deprecated:
+                from .deprecation import resolve_moved
+
+                return resolve_moved(package, name, deprecated[name])
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        sub, attr = where[name]
         module = importlib.import_module(sub, package)
         value = module if attr is None else getattr(module, attr)
         # Cache on the package so the next look-up is a plain attribute access.
@@ -56,6 +71,7 @@ def lazy_exports(package, table):
         return value
 
     def dir_():
-        return sorted(set(where) | set(importlib.import_module(package).__dict__))
+        # a former submodule imported by its old path is in the package's __dict__, but not listed
+        return sorted((set(where) | set(importlib.import_module(package).__dict__)) - set(deprecated))
 
     return getattr_, dir_, list(where)

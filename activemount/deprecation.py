@@ -1,21 +1,111 @@
-"""Old names kept working: renamed keywords, fields and attributes, with a :class:`DeprecationWarning`.
+"""Old names kept working: renamed keywords, fields and attributes, and moved names and modules.
 
 One quantity has one name in the package (``b_r`` for a rubber damping,
 ``torque_nm`` for a torque amplitude, ``ax`` for matplotlib axes).  Where an
 old name was public it is still accepted for a while: the call works as with
 the new name and a :class:`DeprecationWarning` names the new one.  Giving both
 the old and the new name is an error, never a silent choice.
+
+Public names that moved to another module, and modules that moved, are listed
+in :data:`MOVED_NAMES` and :data:`MOVED_MODULES` (the one inventory).  The old
+location resolves them on first use through a PEP 562 module ``__getattr__``
+(:func:`moved_getattr`, :func:`moved_module`, or the ``deprecated`` table of
+:func:`activemount._lazy.lazy_exports`), so importing it imports nothing of
+the new home, and each look-up warns with the new place.  Old names are in no
+``__all__`` and no ``dir()``.
 """
 
 from __future__ import annotations
 
 import functools
+import importlib
+import sys
 import warnings
 
 from .errors import ActiveMountDeprecationWarning, ParameterError
 
 __all__ = ["warn_renamed", "take_renamed", "renamed_keywords", "renamed_fields", "deprecated_alias",
-           "RenamedKeyDict"]
+           "RenamedKeyDict", "MOVED_NAMES", "MOVED_MODULES", "moved_names", "resolve_moved", "moved_getattr",
+           "moved_module"]
+
+#: Public names that moved, old dotted name -> new dotted name (the module that defines the name, or the
+#: package that re-exports it).  The io layer (0.1.0) moved every file format into :mod:`activemount.io`;
+#: the Table 1(a) reproduction moved to :mod:`activemount.reproductions`.  Names are unchanged.
+MOVED_NAMES = {
+    # modules that no longer exist (shims: see MOVED_MODULES)
+    "activemount.files.load_element": "activemount.io.load_element",
+    "activemount.files.read_toml": "activemount.io.read_toml",
+    "activemount.shipped.DEFAULT_SYSTEM": "activemount.io.DEFAULT_SYSTEM",
+    "activemount.shipped.resolve_system": "activemount.io.resolve_system",
+    "activemount.shipped.shipped_dir": "activemount.io.shipped_dir",
+    "activemount.shipped.shipped_file": "activemount.io.shipped_file",
+    "activemount.stiffness_data.COLUMNS": "activemount.io.stiffness.COLUMNS",
+    "activemount.stiffness_data.MIN_POINTS_PER_AMPLITUDE": "activemount.mounts.stiffness_data.MIN_POINTS_PER_AMPLITUDE",
+    "activemount.stiffness_data.StiffnessData": "activemount.mounts.StiffnessData",
+    "activemount.stiffness_data.read_stiffness_data": "activemount.io.read_stiffness_data",
+    "activemount.stiffness_data.write_stiffness_data": "activemount.io.write_stiffness_data",
+    "activemount.mounts.registry.MODELS": "activemount.io.MODELS",
+    "activemount.mounts.registry.element_from_spec": "activemount.io.element_from_spec",
+    "activemount.mounts.registry.register_model": "activemount.io.register_model",
+    "activemount.mounts.registry.take_keys": "activemount.io.elements.take_keys",
+    "activemount.system.loader.load_system": "activemount.io.load_system",
+    "activemount.system.loader.system_from_dict": "activemount.io.system_from_dict",
+    "activemount.sweep.spec.OptimizationSpec": "activemount.io.OptimizationSpec",
+    "activemount.sweep.spec.SweepSpec": "activemount.io.SweepSpec",
+    "activemount.sweep.spec.load_optimization_spec": "activemount.io.load_optimization_spec",
+    "activemount.sweep.spec.load_sweep_spec": "activemount.io.load_sweep_spec",
+    "activemount.synthesis.design.Design": "activemount.io.Design",
+    "activemount.synthesis.design.OBJECTIVES": "activemount.io.design.OBJECTIVES",
+    "activemount.synthesis.design.PLANT_SOURCES": "activemount.io.design.PLANT_SOURCES",
+    "activemount.synthesis.design.load_design": "activemount.io.load_design",
+    "activemount.synthesis.design.register_plant_source": "activemount.io.register_plant_source",
+    "activemount.synthesis.design.run_design": "activemount.io.run_design",
+    "activemount.synthesis.design.weight_from_spec": "activemount.io.weight_from_spec",
+    # packages and modules that remain
+    "activemount.mounts.MODELS": "activemount.io.MODELS",
+    "activemount.mounts.element_from_spec": "activemount.io.element_from_spec",
+    "activemount.mounts.register_model": "activemount.io.register_model",
+    "activemount.mounts.read_profile": "activemount.io.read_profile",
+    "activemount.mounts.realistic_profile": "activemount.io.realistic_profile",
+    "activemount.mounts.TABLE1_RISE_TIME_S": "activemount.reproductions.TABLE1_RISE_TIME_S",
+    "activemount.mounts.TABLE1_STEPS": "activemount.reproductions.TABLE1_STEPS",
+    "activemount.mounts.table1_comparison": "activemount.reproductions.table1_comparison",
+    "activemount.mounts.excitation.REALISTIC_PROFILE_PATH": "activemount.io.profile.REALISTIC_PROFILE_PATH",
+    "activemount.mounts.excitation.read_profile": "activemount.io.read_profile",
+    "activemount.mounts.excitation.realistic_profile": "activemount.io.realistic_profile",
+    "activemount.mounts.excitation.TABLE1_RISE_TIME_S": "activemount.reproductions.TABLE1_RISE_TIME_S",
+    "activemount.mounts.excitation.TABLE1_STEPS": "activemount.reproductions.TABLE1_STEPS",
+    "activemount.mounts.excitation.Table1Case": "activemount.reproductions.Table1Case",
+    "activemount.mounts.transient.Table1Comparison": "activemount.reproductions.Table1Comparison",
+    "activemount.mounts.transient.Table1Row": "activemount.reproductions.Table1Row",
+    "activemount.mounts.transient.table1_comparison": "activemount.reproductions.table1_comparison",
+    "activemount.system.load_system": "activemount.io.load_system",
+    "activemount.system.system_from_dict": "activemount.io.system_from_dict",
+    "activemount.sweep.OptimizationSpec": "activemount.io.OptimizationSpec",
+    "activemount.sweep.SweepSpec": "activemount.io.SweepSpec",
+    "activemount.sweep.load_optimization_spec": "activemount.io.load_optimization_spec",
+    "activemount.sweep.load_sweep_spec": "activemount.io.load_sweep_spec",
+    "activemount.synthesis.load_design": "activemount.io.load_design",
+    "activemount.synthesis.register_plant_source": "activemount.io.register_plant_source",
+    "activemount.synthesis.run_design": "activemount.io.run_design",
+    "activemount.synthesis.weight_from_spec": "activemount.io.weight_from_spec",
+}
+
+#: Modules that moved, old module -> the module(s) that hold its names now.  Each old path is a shim
+#: (:func:`moved_module`) that resolves the names of :data:`MOVED_NAMES` under it, and is a deprecated
+#: attribute of its package.
+MOVED_MODULES = {
+    "activemount.files": ("activemount.io.files", "activemount.io.elements"),
+    "activemount.shipped": ("activemount.io.shipped",),
+    "activemount.stiffness_data": ("activemount.io.stiffness", "activemount.mounts.stiffness_data"),
+    "activemount.mounts.registry": ("activemount.io.elements",),
+    "activemount.system.loader": ("activemount.io.system",),
+    "activemount.sweep.spec": ("activemount.io.specs",),
+    "activemount.synthesis.design": ("activemount.io.design",),
+}
+
+#: Modules whose frames are the look-up machinery, not the caller a warning should point at.
+_MACHINERY = ("activemount.deprecation", "activemount._lazy")
 
 
 def warn_renamed(old, new, where, what="keyword", stacklevel=3):
@@ -215,3 +305,134 @@ class RenamedKeyDict(dict):
             raise KeyError(key)
         warn_renamed(key, new, self._where, "key", stacklevel=3)
         return self[new]
+
+
+# ------------------------------------------------------------------ moved names and modules
+def moved_names(module):
+    """The names that moved out of ``module``, and its former submodules.
+
+    Parameters
+    ----------
+    module : str
+        Dotted module name (``"activemount.synthesis"``).
+
+    Returns
+    -------
+    dict
+        Old name (relative to ``module``) -> new dotted name, from :data:`MOVED_NAMES`;
+        a former submodule (:data:`MOVED_MODULES`) maps to its own old dotted path (the shim).
+    """
+    prefix = module + "."
+    out = {old[len(prefix):]: new for old, new in MOVED_NAMES.items()
+           if old.startswith(prefix) and "." not in old[len(prefix):]}
+    out.update({old[len(prefix):]: old for old in MOVED_MODULES
+                if old.startswith(prefix) and "." not in old[len(prefix):]})
+    return out
+
+
+def _caller():
+    """``(stacklevel, frame)`` of :func:`resolve_moved`'s caller outside the look-up machinery (module
+    ``__getattr__`` functions, this module, :mod:`activemount._lazy`); ``stacklevel`` is for
+    :func:`warn_renamed` called by :func:`resolve_moved`.  importlib's own frames are passed over
+    without counting them: :func:`warnings.warn` skips them too."""
+    frame, level = sys._getframe(2), 3  # 1: warn_renamed, 2: resolve_moved, 3: resolve_moved's caller
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            if frame.f_code.co_name == "_handle_fromlist":
+                return level, frame
+        elif frame.f_globals.get("__name__") in _MACHINERY or frame.f_code.co_name == "__getattr__":
+            level += 1
+        else:
+            break
+        frame = frame.f_back
+    return level, frame
+
+
+def resolve_moved(module, name, new):
+    """The object a deprecated name stands for, with an :class:`~activemount.errors.ActiveMountDeprecationWarning`.
+
+    Parameters
+    ----------
+    module : str
+        The old location (a package or module), named in the warning.
+    name : str
+        The old name in ``module``.
+    new : str
+        Dotted name of the object now; when it is the old dotted path of a moved
+        module (:data:`MOVED_MODULES`), the shim module is returned and the
+        warning names the module(s) that replace it.
+
+    Returns
+    -------
+    object
+        ``new``, imported on this call (its module is imported only now).
+    """
+    level, frame = _caller()
+    # ``from package import name`` asks hasattr() in importlib first, then looks the name up: one warning,
+    # at the look-up.  A former submodule is set on its package by the import, so it warns at the first.
+    probe = frame is not None and frame.f_code.co_name == "_handle_fromlist"
+    if new in MOVED_MODULES:
+        warn_renamed(name, "' or '".join(MOVED_MODULES[new]), module, "module", stacklevel=level)
+        return importlib.import_module(new)
+    if not probe:
+        warn_renamed(name, new, module, "name", stacklevel=level)
+    home, attr = new.rsplit(".", 1)
+    return getattr(importlib.import_module(home), attr)
+
+
+def moved_getattr(module):
+    """Module ``__getattr__`` (PEP 562) that resolves the names moved out of ``module``.
+
+    Parameters
+    ----------
+    module : str
+        ``__name__`` of the module; its entries of :data:`MOVED_NAMES` and
+        :data:`MOVED_MODULES` are read once, here.
+
+    Returns
+    -------
+    callable
+        Assign it to the module's ``__getattr__``: a moved name resolves at its
+        new home with a warning (:func:`resolve_moved`); any other name raises
+        :class:`AttributeError`.
+    """
+    names = moved_names(module)
+
+    def __getattr__(name):
+        try:
+            new = names[name]
+        except KeyError:
+            raise AttributeError(f"module {module!r} has no attribute {name!r}") from None
+        return resolve_moved(module, name, new)
+
+    return __getattr__
+
+
+def moved_module(module):
+    """``__getattr__``, ``__dir__`` and ``__all__`` of a shim at the path of a moved module.
+
+    Parameters
+    ----------
+    module : str
+        ``__name__`` of the shim, a key of :data:`MOVED_MODULES`.
+
+    Returns
+    -------
+    getattr_, dir_ : callable
+        The shim's ``__getattr__`` (:func:`moved_getattr`) and a ``__dir__``
+        that lists the shim's own attributes only (no deprecated name).
+    all_ : list
+        Empty: a shim exports nothing (its names are documented at their new home).
+
+    Raises
+    ------
+    ValueError
+        When ``module`` is not in :data:`MOVED_MODULES`.
+    """
+    if module not in MOVED_MODULES:
+        raise ValueError(f"{module}: not a moved module (activemount.deprecation.MOVED_MODULES)")
+
+    def dir_():
+        return sorted(sys.modules[module].__dict__)
+
+    return moved_getattr(module), dir_, []

@@ -92,7 +92,8 @@ CASES = [
     ("read_stiffness_data-int", lambda: am.read_stiffness_data(3), "read_stiffness_data: parameter 'path' = 3"),
     ("read_profile-none", lambda: am.read_profile(None), "read_profile: parameter 'path' = None"),
     ("read_toml-int", lambda: am.read_toml(3), "parameter 'path' = 3"),
-    ("estimate-text", lambda: am.estimate_quasilinear("x"), "parameter 'data' must be StiffnessData"),
+    # a text or a path is the deprecated file form (tests/test_deprecated_names.py); any other type is refused
+    ("estimate-int", lambda: am.estimate_quasilinear(3), "parameter 'data' must be StiffnessData, got int"),
     ("generalized-plant-text", lambda: generalized_plant("x", w=["T"], u=["u"], z=["x"], y=["y"]), "'plant'"),
     ("generalized-plant-empty-w", lambda: generalized_plant(ACTIVE.plant(), w=[], u=["engine_u"], z=["engine_Fr"],
                                                             y=["engine_Fr"]), "'w' must name at least one signal"),

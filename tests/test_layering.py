@@ -6,6 +6,16 @@ mounts; system; the analyses built on them (time domain, sweeps, sinusoidal
 optimum, synthesis adapters); io (every file format); the application (command
 line, study, report).  A module may import its own layer and the layers below.
 Plotting may be imported from anywhere, but only inside functions (lazily).
+
+Deprecated locations (issue 22) are the one allowed way up, and only lazily:
+
+* a name that moved to a higher layer (``activemount.synthesis.run_design``,
+  now in io) is resolved from :data:`activemount.deprecation.MOVED_NAMES` by a
+  PEP 562 ``__getattr__`` on first use, never by an import statement; importing
+  the old location imports nothing of the new home (checked below);
+* a deprecated call form that needs a file reader imports it inside the
+  function, and only the pairs of :data:`DEPRECATED_UPWARD_IMPORTS` may;
+* no module of the package imports a deprecated location.
 """
 
 from __future__ import annotations
@@ -16,6 +26,8 @@ import sys
 from pathlib import Path
 
 import pytest
+
+from activemount.deprecation import MOVED_MODULES, MOVED_NAMES
 
 PKG = Path(__file__).resolve().parents[1] / "activemount"
 
@@ -41,11 +53,22 @@ LAYERS = {
     "activemount.synthesis.examples": 3,
     "activemount.synthesis.device": 3,
     "activemount.io": 4,
+    # deprecated shims of modules that moved to io (they import activemount.deprecation only)
+    "activemount.files": 4,
+    "activemount.shipped": 4,
+    "activemount.stiffness_data": 4,
     "activemount.cli": 5,
     "activemount.study": 5,
     "activemount.report": 5,
     "activemount.__main__": 5,
     "activemount": 5,  # the package's own __init__: lazy re-exports of everything
+}
+#: In-function imports of a higher layer, each for a deprecated call form only (module, imported module).
+DEPRECATED_UPWARD_IMPORTS = {
+    # estimate_quasilinear(path): the file read by the io reader
+    ("activemount.mounts.quasilinear.fit", "activemount.io.stiffness"),
+    # StiffnessData.write_csv(path): written by the io writer
+    ("activemount.mounts.stiffness_data", "activemount.io.stiffness"),
 }
 NAMES = {0: "base", 1: "mounts", 2: "system", 3: "analyses", 4: "io", 5: "application"}
 
@@ -118,6 +141,13 @@ def test_imports_respect_the_layers(path):
         target = _existing(target)
         if target == me or (target == "activemount" and me == "activemount"):
             continue
+        if target in MOVED_MODULES:
+            bad.append(f"line {line}: imports the deprecated location {target}")
+            continue
+        if (me, target) in DEPRECATED_UPWARD_IMPORTS:
+            if not lazy:
+                bad.append(f"line {line}: imports {target} at module level (allowed inside a function only)")
+            continue
         theirs = layer_of(target)
         if target.startswith("activemount.plotting") and not me.startswith("activemount.plotting"):
             if not lazy:
@@ -169,3 +199,41 @@ def test_tests_share_helpers_not_each_other():
                 bad += [f"{path.name}:{node.lineno} imports {a.name}" for a in node.names
                         if a.name == "conftest" or a.name.startswith("test_")]
     assert not bad, "; ".join(bad)
+
+
+def test_deprecated_upward_imports_are_used_and_inside_functions():
+    # every allowed pair is still needed (no stale permission) and is an in-function import
+    found = {(_module_name(p), _existing(t), lazy) for p in FILES for t, _, lazy in _imports(p)}
+    for me, target in sorted(DEPRECATED_UPWARD_IMPORTS):
+        uses = {lazy for m, t, lazy in found if (m, t) == (me, target)}
+        assert uses == {True}, f"{me} -> {target}: {'unused' if not uses else 'imported at module level'}"
+        assert layer_of(target) > layer_of(me), f"{me} -> {target} is not upward; drop it from the table"
+
+
+def _upward_moves():
+    """(old location, new home) of every moved name whose new home is in a higher layer."""
+    pairs = {(old.rsplit(".", 1)[0], _existing(new.rsplit(".", 1)[0])) for old, new in MOVED_NAMES.items()}
+    pairs |= {(old, new) for old, news in MOVED_MODULES.items() for new in news}
+    return sorted((old, new) for old, new in pairs if layer_of(new) > layer_of(old))
+
+
+def test_the_upward_moves_are_seen():
+    # the check below has something to check: the io layer's moves go up from base, mounts, system and analyses
+    up = _upward_moves()
+    assert ("activemount.synthesis", "activemount.io") in up
+    assert ("activemount.system.loader", "activemount.io.system") in up
+    assert ("activemount.mounts.excitation", "activemount.reproductions") in up
+    assert {layer_of(old) for old, _ in up} == {0, 1, 2, 3}
+
+
+def test_importing_an_old_location_imports_nothing_of_the_new_home():
+    # PEP 562 shims: a higher new home is imported at the first look-up of a moved name, not before, and
+    # importing an old location does not warn (only using a moved name does)
+    up = _upward_moves()
+    olds, homes = sorted({o for o, _ in up}), sorted({h for _, h in up})
+    code = (f"import sys, importlib; [importlib.import_module(m) for m in {olds!r}]; "
+            f"print(','.join(m for m in {homes!r} if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-W", "error::DeprecationWarning", "-c", code], capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "", f"importing {olds} imports {out.stdout.strip()}"

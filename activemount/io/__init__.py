@@ -35,6 +35,7 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".stiffness": ["read_stiffness_data", "write_stiffness_data"],
     ".profile": ["read_profile", "realistic_profile"],
     ".shipped": ["shipped_dir", "shipped_file", "resolve_system", "DEFAULT_SYSTEM"],
+    ".fmu": [],
     ".fmu.export": ["export_fmu", "FmuExport"],
     ".matlab": ["export_mat"],
     ".exports": ["exportable", "design_closed_loop"],

@@ -14,14 +14,17 @@ import numpy as np
 from ..errors import DataFileError, ParameterError
 from ..mounts.excitation import ProfileExcitation
 from .files import as_path, read_csv
-from .shipped import shipped_file
+from .shipped import shipped_dir, shipped_file
 
-__all__ = ["MAX_PROFILE_ROWS", "PROFILE_COLUMNS", "read_profile", "realistic_profile"]
+__all__ = ["MAX_PROFILE_ROWS", "PROFILE_COLUMNS", "REALISTIC_PROFILE_PATH", "read_profile", "realistic_profile"]
 
 #: Columns a profile file must have.
 PROFILE_COLUMNS = ("time_s", "displacement_mm")
 #: Most samples read from a profile file.
 MAX_PROFILE_ROWS = 1_000_000
+#: The shipped synthetic realistic profile read by :func:`realistic_profile`
+#: (written by ``data/scripts/make_realistic_profile.py``).
+REALISTIC_PROFILE_PATH = shipped_dir("data") / "realistic_profile.csv"
 
 
 def read_profile(path, name=None, max_rows=MAX_PROFILE_ROWS):

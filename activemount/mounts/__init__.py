@@ -7,6 +7,7 @@ has one, a minimal :class:`control.StateSpace` with inputs ``x, x_dot`` (and
 """
 
 from .._lazy import lazy_exports
+from ..deprecation import moved_names
 
 _getattr, __dir__, __all__ = lazy_exports(__name__, {
     ".elements": ["Element", "VoigtElement", "TabulatedElement", "ELEMENT_INPUTS", "ELEMENT_OUTPUT"],
@@ -25,7 +26,7 @@ _getattr, __dir__, __all__ = lazy_exports(__name__, {
     ".load_sensing": ["LoadSensor", "LoadSensedMount"],
     ".active": ["Actuator", "ActiveElement", "HydraulicActiveMount", "PiezoActiveMount", "ACTIVE_MOUNT_D",
                 "PIEZO_MOUNT", "PIEZO_MOUNT_FORCE_LEVER", "get_active_preset"],
-})
+}, deprecated=moved_names(__name__))
 
 
 def __getattr__(name):

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.interpolate
 
+from ..deprecation import moved_getattr
 from ..errors import OutOfRangeError, ParameterError, ShapeError
 from ..validation import check, check_plausible
 
@@ -308,3 +309,5 @@ def sinusoid(amplitude_mm, f_hz, mean_mm=0.0, phase_rad=0.0):
     return SinusoidExcitation(a * 1e-3, f_hz, m * 1e-3, phase_rad)
 
 
+#: Names that moved out of this module (activemount.deprecation.MOVED_NAMES) resolve with a warning.
+__getattr__ = moved_getattr(__name__)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..deprecation import warn_renamed
 from ..errors import DataFileError, ShapeError
 from ..validation import check, check_plausible
 
@@ -138,3 +139,25 @@ class StiffnessData:
                 K = K * np.exp(noise * (rng.standard_normal(f.size) + 1j * rng.standard_normal(f.size)))
             ff.append(f), XX.append(np.full(f.size, a)), KK.append(K)
         return cls(np.concatenate(ff), np.concatenate(XX), np.concatenate(KK))
+
+    def write_csv(self, path, comment=None):
+        """Deprecated: write the data with :func:`activemount.io.write_stiffness_data`.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file to write (overwritten).
+        comment : str, optional
+            Provenance text written as ``#`` lines before the header.
+
+        Returns
+        -------
+        Path
+            The file written.
+        """
+        # The one import of the io layer from this module, at call time and for a deprecated method only
+        # (tests/test_layering.py DEPRECATED_UPWARD_IMPORTS).
+        from ..io.stiffness import write_stiffness_data
+
+        warn_renamed("write_csv", "activemount.io.write_stiffness_data(path, data)", "StiffnessData", "method")
+        return write_stiffness_data(path, self, comment=comment)

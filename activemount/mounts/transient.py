@@ -33,6 +33,7 @@ import scipy.integrate
 import scipy.optimize
 import scipy.signal
 
+from ..deprecation import moved_getattr
 from ..errors import ParameterError, SolverError
 from ..results import Result, json_safe
 from ..validation import check, check_choice, check_size
@@ -502,3 +503,7 @@ def compare_models(models, excitation, t_end, labels=None, **kwargs):
         labels, models = list(models), list(models.values())
     labels = list(labels) if labels is not None else [type(m).__name__ for m in models]
     return TransientComparison([simulate(m, excitation, t_end, **kwargs) for m in models], labels)
+
+
+#: Names that moved out of this module (activemount.deprecation.MOVED_NAMES) resolve with a warning.
+__getattr__ = moved_getattr(__name__)

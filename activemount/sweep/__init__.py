@@ -4,6 +4,7 @@ Specification files are read by :mod:`activemount.io.specs`.  Names are loaded o
 """
 
 from .._lazy import lazy_exports
+from ..deprecation import moved_names
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".batch": ["BatchDesigns", "BatchFRF", "BatchModes", "assemble_batch", "designs_from_system", "frf_batch",
@@ -13,4 +14,4 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
                   "optimize_layout"],
     ".robust": ["SweepResult", "Tolerances", "default_quantities", "monte_carlo", "sweep_layouts"],
     ".distributed": ["TextProgress", "run_chunks"],
-})
+}, deprecated=moved_names(__name__))

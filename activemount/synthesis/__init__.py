@@ -15,6 +15,7 @@ read and run by :func:`activemount.run_design` (:mod:`activemount.io.design`).
 """
 
 from .._lazy import lazy_exports
+from ..deprecation import moved_names
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".device": ["SystemDevice"],
@@ -26,4 +27,4 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".result": ["ClosedLoopEvaluation", "DesignResult", "grid_hinf_norm", "h2_norm", "hinf_norm", "is_stable"],
     ".riccati": ["run_bounded"],
     ".synthesize": ["h2", "hinf"],
-})
+}, deprecated=moved_names(__name__))

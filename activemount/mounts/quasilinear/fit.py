@@ -37,12 +37,13 @@ each parameter; a parameter whose relative standard deviation exceeds
 
 from __future__ import annotations
 
+import os
 import warnings
 
 import numpy as np
 import scipy.optimize
 
-from ...errors import ParameterError, SolverError
+from ...errors import ActiveMountDeprecationWarning, ParameterError, SolverError
 from ...validation import check, check_choice, check_size
 from ..stiffness_data import StiffnessData
 from .model import (
@@ -465,6 +466,18 @@ def _residual_trend(blocks, model, amplitudes_mm, varying):
 
 
 # -------------------------------------------------------------- estimation
+def _read_deprecated_path(path):
+    """The former call form ``estimate_quasilinear(path)``: the file read by the io layer, with a warning."""
+    # The one import of the io layer from mounts, at call time and for a deprecated form only
+    # (tests/test_layering.py DEPRECATED_UPWARD_IMPORTS).
+    from ...io.stiffness import read_stiffness_data
+
+    warnings.warn("estimate_quasilinear: a file path as 'data' is deprecated; use "
+                  "'activemount.io.read_stiffness_data(path)' and pass the StiffnessData",
+                  ActiveMountDeprecationWarning, stacklevel=3)
+    return read_stiffness_data(path)
+
+
 def estimate_quasilinear(data, regime="low", A_r=None, *, f_band_hz=None, amplitude_dependent=None,
                          jac="analytic", max_nfev=400):
     """Estimate a quasi-linear hydraulic mount from measured ``K(f, X)``.
@@ -473,6 +486,8 @@ def estimate_quasilinear(data, regime="low", A_r=None, *, f_band_hz=None, amplit
     ----------
     data : StiffnessData or path
         Measured spectra (read a CSV file with :func:`activemount.read_stiffness_data`).
+        A file path is deprecated: it is read with that function, with an
+        :class:`~activemount.errors.ActiveMountDeprecationWarning`.
     regime : {"low", "high", "both"}
         ``"low"``: decoupler fixed (closed, large amplitude), band up to 50 Hz,
         inertia-track resonance.  ``"high"``: decoupler free (small amplitude),
@@ -514,6 +529,8 @@ def estimate_quasilinear(data, regime="low", A_r=None, *, f_band_hz=None, amplit
         rubber; the message says what it biases).  The words are also in ``fit.mismatch``.
     """
     where = "estimate_quasilinear"
+    if isinstance(data, (str, os.PathLike)):
+        data = _read_deprecated_path(data)
     if not isinstance(data, StiffnessData):
         raise ParameterError(f"estimate_quasilinear: parameter 'data' must be StiffnessData, got "
                              f"{type(data).__name__}; read a CSV file with activemount.read_stiffness_data(path)")

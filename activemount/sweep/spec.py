@@ -1,0 +1,10 @@
+"""Deprecated location: moved to :mod:`activemount.io.specs` (moved in 0.1.0).
+
+``from activemount.sweep.spec import NAME`` still works and warns with the new place
+(:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports
+nothing of the new home.
+"""
+
+from ..deprecation import moved_module
+
+__getattr__, __dir__, __all__ = moved_module(__name__)
