@@ -1,13 +1,128 @@
-"""Former names keep working, warn with the new name, and give the same objects as the new names."""
+"""Former names keep working, warn with the new name, and give the same objects as the new names.
+
+Moved public names and modules (issue 22)
+-----------------------------------------
+Taken from the git history: every name of an ``__all__`` or a lazy-export
+table at c726c26^ (before the io layer) or in a later commit that is no longer
+public at its place at HEAD.  The tables are the inventory; ``MOVED_NAMES`` and
+``MOVED_MODULES`` in :mod:`activemount.deprecation` must say the same
+(``test_the_inventory_is_the_one_the_package_uses``).
+
+Modules removed by the io layer (c726c26), now shims (``module -> successors``):
+
+========================================================  ==============================================================
+old module                                                successors
+========================================================  ==============================================================
+activemount.files                                         activemount.io.files, activemount.io.elements
+activemount.shipped                                       activemount.io.shipped
+activemount.stiffness_data                                activemount.io.stiffness, activemount.mounts.stiffness_data
+activemount.mounts.registry                               activemount.io.elements
+activemount.system.loader                                 activemount.io.system
+activemount.sweep.spec                                    activemount.io.specs
+activemount.synthesis.design                              activemount.io.design
+========================================================  ==============================================================
+
+Names moved by the io layer (c726c26); names and objects unchanged:
+
+========================================================  ==============================================================
+old                                                       new
+========================================================  ==============================================================
+activemount.files.load_element                            activemount.io.load_element
+activemount.files.read_toml                               activemount.io.read_toml
+activemount.shipped.DEFAULT_SYSTEM                        activemount.io.DEFAULT_SYSTEM
+activemount.shipped.resolve_system                        activemount.io.resolve_system
+activemount.shipped.shipped_dir                           activemount.io.shipped_dir
+activemount.shipped.shipped_file                          activemount.io.shipped_file
+activemount.stiffness_data.COLUMNS                        activemount.io.stiffness.COLUMNS
+activemount.stiffness_data.MIN_POINTS_PER_AMPLITUDE       activemount.mounts.stiffness_data.MIN_POINTS_PER_AMPLITUDE
+activemount.stiffness_data.StiffnessData                  activemount.mounts.StiffnessData
+activemount.stiffness_data.read_stiffness_data            activemount.io.read_stiffness_data
+activemount.stiffness_data.write_stiffness_data           activemount.io.write_stiffness_data
+activemount.mounts.registry.MODELS                        activemount.io.MODELS
+activemount.mounts.registry.element_from_spec             activemount.io.element_from_spec
+activemount.mounts.registry.register_model                activemount.io.register_model
+activemount.mounts.registry.take_keys                     activemount.io.elements.take_keys
+activemount.system.loader.load_system                     activemount.io.load_system
+activemount.system.loader.system_from_dict                activemount.io.system_from_dict
+activemount.sweep.spec.OptimizationSpec                   activemount.io.OptimizationSpec
+activemount.sweep.spec.SweepSpec                          activemount.io.SweepSpec
+activemount.sweep.spec.load_optimization_spec             activemount.io.load_optimization_spec
+activemount.sweep.spec.load_sweep_spec                    activemount.io.load_sweep_spec
+activemount.synthesis.design.Design                       activemount.io.Design
+activemount.synthesis.design.OBJECTIVES                   activemount.io.design.OBJECTIVES
+activemount.synthesis.design.PLANT_SOURCES                activemount.io.design.PLANT_SOURCES
+activemount.synthesis.design.load_design                  activemount.io.load_design
+activemount.synthesis.design.register_plant_source        activemount.io.register_plant_source
+activemount.synthesis.design.run_design                   activemount.io.run_design
+activemount.synthesis.design.weight_from_spec             activemount.io.weight_from_spec
+activemount.mounts.MODELS                                 activemount.io.MODELS
+activemount.mounts.element_from_spec                      activemount.io.element_from_spec
+activemount.mounts.register_model                         activemount.io.register_model
+activemount.mounts.read_profile                           activemount.io.read_profile
+activemount.mounts.realistic_profile                      activemount.io.realistic_profile
+activemount.mounts.excitation.REALISTIC_PROFILE_PATH      activemount.io.profile.REALISTIC_PROFILE_PATH
+activemount.mounts.excitation.read_profile                activemount.io.read_profile
+activemount.mounts.excitation.realistic_profile           activemount.io.realistic_profile
+activemount.system.load_system                            activemount.io.load_system
+activemount.system.system_from_dict                       activemount.io.system_from_dict
+activemount.sweep.OptimizationSpec                        activemount.io.OptimizationSpec
+activemount.sweep.SweepSpec                               activemount.io.SweepSpec
+activemount.sweep.load_optimization_spec                  activemount.io.load_optimization_spec
+activemount.sweep.load_sweep_spec                         activemount.io.load_sweep_spec
+activemount.synthesis.load_design                         activemount.io.load_design
+activemount.synthesis.register_plant_source               activemount.io.register_plant_source
+activemount.synthesis.run_design                          activemount.io.run_design
+activemount.synthesis.weight_from_spec                    activemount.io.weight_from_spec
+========================================================  ==============================================================
+
+Names moved later (6b8ddb9, the Table 1(a) reproduction out of mounts):
+
+========================================================  ==============================================================
+old                                                       new
+========================================================  ==============================================================
+activemount.mounts.TABLE1_RISE_TIME_S                     activemount.reproductions.TABLE1_RISE_TIME_S
+activemount.mounts.TABLE1_STEPS                           activemount.reproductions.TABLE1_STEPS
+activemount.mounts.table1_comparison                      activemount.reproductions.table1_comparison
+activemount.mounts.excitation.TABLE1_RISE_TIME_S          activemount.reproductions.TABLE1_RISE_TIME_S
+activemount.mounts.excitation.TABLE1_STEPS                activemount.reproductions.TABLE1_STEPS
+activemount.mounts.excitation.Table1Case                  activemount.reproductions.Table1Case
+activemount.mounts.transient.Table1Comparison             activemount.reproductions.Table1Comparison
+activemount.mounts.transient.Table1Row                    activemount.reproductions.Table1Row
+activemount.mounts.transient.table1_comparison            activemount.reproductions.table1_comparison
+========================================================  ==============================================================
+
+Changed call forms: ``estimate_quasilinear(path)`` (a file path for ``data``;
+now a :class:`~activemount.mounts.StiffnessData`) and
+``StiffnessData.write_csv(path)`` (now ``activemount.io.write_stiffness_data``)
+work again with a warning.  Names that left an ``__all__`` but stay importable
+where they were (``activemount.io.exports.signal_unit``, the ``activemount.io.fmu``
+submodules' helpers) need no shim; ``mounts.ACTIVE_PRESETS``,
+``mounts.hydraulic.PRESETS`` and ``sdof.SinusoidalOptimum`` had their warnings
+already (tests/test_presets.py, tests/test_sdof.py).
+"""
 
 from __future__ import annotations
 
 import dataclasses
+import importlib
+import re
+import subprocess
+import sys
+import textwrap
+import warnings
 
 import numpy as np
 import pytest
 
-from activemount.errors import ParameterError, SystemFileError
+from activemount._lazy import lazy_exports
+from activemount.deprecation import MOVED_MODULES, MOVED_NAMES, moved_module
+from activemount.errors import (
+    ActiveMountDeprecationWarning,
+    ActiveMountWarning,
+    DataFileError,
+    ParameterError,
+    SystemFileError,
+)
 from activemount.io import element_from_spec
 from activemount.mounts import (
     ACTIVE_MOUNT_D,
@@ -213,3 +328,213 @@ def test_table1_dict_keys_and_plot_keyword_seed_are_deprecated():
     assert np.max(x_plain) == pytest.approx(3.7)
     for f in (new, old, plain):
         plt.close(f)
+
+
+# ------------------------------------------------- moved names and modules (issue 22)
+def _inventory():
+    """(names, modules) of the tables in this module's docstring: {old: new} and {old module: (successors,)}."""
+    names, modules, kind = {}, {}, None
+    for line in __doc__.splitlines():
+        words = line.split()
+        if words[:1] in (["old"], ["old", "module"]) or not words or line.startswith("="):
+            kind = {"old module": "modules", "old new": "names"}.get(" ".join(words[:2]), kind)
+            continue
+        if len(words) >= 2 and words[0].startswith("activemount.") and kind:
+            old, new = words[0], " ".join(words[1:])
+            if kind == "modules":
+                modules[old] = tuple(n.strip() for n in new.split(","))
+            else:
+                names[old] = new
+    return names, modules
+
+
+NAMES_MOVED, MODULES_MOVED = _inventory()
+
+
+def _resolve(dotted):
+    """The object a current dotted name stands for, imported the ordinary way."""
+    home, attr = dotted.rsplit(".", 1)
+    return getattr(importlib.import_module(home), attr)
+
+
+def _from_import(module, name):
+    """``from module import name`` compiled as this file, so a warning's filename is checked."""
+    ns = {}
+    exec(compile(f"from {module} import {name} as got", __file__, "exec"), ns)
+    return ns["got"]
+
+
+def test_the_inventory_is_the_one_the_package_uses():
+    assert len(NAMES_MOVED) == 55 and len(MODULES_MOVED) == 7  # the docstring tables parsed in full
+    assert NAMES_MOVED == MOVED_NAMES
+    assert MODULES_MOVED == MOVED_MODULES
+    # the 18 names and 7 modules the io layer removed without a shim, as issue 22 counts them
+    io_layer = [o for o, n in NAMES_MOVED.items() if o.rsplit(".", 1)[0] not in MODULES_MOVED
+                and not n.startswith("activemount.reproductions.")]
+    assert len(io_layer) == 18, io_layer
+
+
+@pytest.mark.parametrize("old, new", sorted(NAMES_MOVED.items()), ids=sorted(NAMES_MOVED))
+def test_moved_name_works_from_its_old_place_and_warns_with_the_new_one(old, new):
+    module, name = old.rsplit(".", 1)
+    assert new.rsplit(".", 1)[1] == name  # moved, not renamed
+    expected = _resolve(new)
+    message = f"{module}: name '{name}' is deprecated; use '{new}'"
+    with pytest.warns(ActiveMountDeprecationWarning) as rec:
+        got = _from_import(module, name)
+    assert got is expected
+    assert [str(w.message) for w in rec] == [message]  # one warning for one import, not two
+    assert rec[0].filename == __file__  # it points at the importing line
+    with pytest.warns(ActiveMountDeprecationWarning, match=re.escape(message)):
+        assert getattr(importlib.import_module(module), name) is expected
+
+
+@pytest.mark.parametrize("old, new", sorted(NAMES_MOVED.items()), ids=sorted(NAMES_MOVED))
+def test_moved_name_is_neither_exported_nor_listed_at_its_old_place(old, new):
+    module, name = old.rsplit(".", 1)
+    mod = importlib.import_module(module)
+    assert name not in mod.__all__ and name not in dir(mod)
+    home = importlib.import_module(new.rsplit(".", 1)[0])
+    assert new.rsplit(".", 1)[1] in home.__all__  # the new place is public
+
+
+@pytest.mark.parametrize("new", sorted(set(NAMES_MOVED.values())))
+def test_new_names_do_not_warn(new):
+    home, name = new.rsplit(".", 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert _from_import(home, name) is _resolve(new)
+
+
+@pytest.mark.parametrize("old", sorted(MODULES_MOVED), ids=sorted(MODULES_MOVED))
+def test_moved_module_imports_quietly_and_resolves_its_names(old):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        shim = importlib.import_module(old)
+    assert shim.__all__ == []
+    names = {o.rsplit(".", 1)[1]: n for o, n in NAMES_MOVED.items() if o.rsplit(".", 1)[0] == old}
+    assert names and not set(names) & set(dir(shim))
+    for name, new in names.items():
+        with pytest.warns(ActiveMountDeprecationWarning, match=re.escape(f"{old}: name '{name}' is deprecated; "
+                                                                         f"use '{new}'")):
+            assert getattr(shim, name) is _resolve(new)
+        # the successors named for the module hold the name (at the module or its package)
+        assert any(new.startswith(s.rsplit(".", 1)[0]) for s in MODULES_MOVED[old])
+    with pytest.raises(AttributeError, match=f"module '{old}' has no attribute 'no_such_name'"):
+        shim.no_such_name  # noqa: B018
+
+
+@pytest.mark.parametrize("old", sorted(MODULES_MOVED), ids=sorted(MODULES_MOVED))
+def test_moved_module_is_a_deprecated_attribute_of_its_package(old, monkeypatch):
+    parent_name, child = old.rsplit(".", 1)
+    parent = importlib.import_module(parent_name)
+    shim = importlib.import_module(old)
+    # importing the shim set the attribute; without it the package's __getattr__ answers
+    monkeypatch.delitem(parent.__dict__, child, raising=False)
+    successors = "' or '".join(MODULES_MOVED[old])
+    with pytest.warns(ActiveMountDeprecationWarning,
+                      match=re.escape(f"{parent_name}: module '{child}' is deprecated; use '{successors}'")):
+        assert getattr(parent, child) is shim
+    assert child not in dir(parent) and child not in parent.__all__
+
+
+def test_the_deprecation_warning_is_a_package_warning_and_a_deprecation_warning():
+    # pyproject's filterwarnings turns the package's warnings into errors: no test uses an old name unnoticed
+    assert issubclass(ActiveMountDeprecationWarning, DeprecationWarning)
+    assert issubclass(ActiveMountDeprecationWarning, ActiveMountWarning)
+
+
+def test_lazy_exports_refuse_a_name_both_exported_and_deprecated():
+    with pytest.raises(ValueError, match=r"pkg: names \['x'\] are both exported and deprecated"):
+        lazy_exports("pkg", {".m": ["x"]}, deprecated={"x": "activemount.io.read_toml"})
+    with pytest.raises(ValueError, match="activemount.io: not a moved module"):
+        moved_module("activemount.io")
+
+
+# --------------------------------------------------------- changed call forms
+@pytest.fixture(scope="module")
+def measured():
+    from activemount.io import read_stiffness_data
+
+    from helpers import REPO
+
+    path = REPO / "data" / "mount_D_like_stiffness.csv"
+    return path, read_stiffness_data(path)
+
+
+def test_estimate_quasilinear_of_a_path_warns_and_fits_the_file(measured):
+    from activemount.mounts import estimate_quasilinear
+
+    path, data = measured
+    with pytest.warns(ActiveMountDeprecationWarning, match=re.escape(
+            "estimate_quasilinear: a file path as 'data' is deprecated; use "
+            "'activemount.io.read_stiffness_data(path)'")) as rec:
+        old = estimate_quasilinear(str(path))
+    assert rec[0].filename == __file__
+    new = estimate_quasilinear(data)
+    # the same data and the same deterministic solve: the same numbers, bit for bit
+    f = np.geomspace(1.0, 50.0, 20)
+    for X in new.amplitudes_mm:
+        np.testing.assert_array_equal(old.dynamic_stiffness(f, X), new.dynamic_stiffness(f, X))
+    with pytest.warns(ActiveMountDeprecationWarning):
+        assert estimate_quasilinear(path).fit.to_dict() == new.fit.to_dict()  # a Path as well as a str
+
+
+def test_estimate_quasilinear_of_a_bad_path_or_type_says_what(tmp_path):
+    from activemount.mounts import estimate_quasilinear
+
+    missing = tmp_path / "nope.csv"
+    with pytest.warns(ActiveMountDeprecationWarning), pytest.raises(DataFileError, match=re.escape(str(missing))):
+        estimate_quasilinear(missing)
+    with pytest.raises(ParameterError, match="parameter 'data' must be StiffnessData, got dict"):
+        estimate_quasilinear({})
+
+
+def test_stiffness_data_write_csv_warns_and_writes_what_the_io_writer_writes(measured, tmp_path):
+    from activemount.io import write_stiffness_data
+
+    _, data = measured
+    with pytest.warns(ActiveMountDeprecationWarning, match=re.escape(
+            "StiffnessData: method 'write_csv' is deprecated; use 'activemount.io.write_stiffness_data")) as rec:
+        written = data.write_csv(tmp_path / "old.csv", comment="one\ntwo")
+    assert rec[0].filename == __file__
+    assert written == tmp_path / "old.csv"
+    write_stiffness_data(tmp_path / "new.csv", data, comment="one\ntwo")
+    assert (tmp_path / "old.csv").read_bytes() == (tmp_path / "new.csv").read_bytes()
+
+
+# ------------------------------------------------- subpackages and modules as attributes
+def test_every_subpackage_and_public_module_is_an_attribute_of_its_package():
+    # in a fresh interpreter, before anything else is imported: the package's lazy table (its dir()) lists the
+    # child, and the attribute is the module; `import activemount; activemount.cli` was an AttributeError
+    from helpers import REPO
+
+    pkg = REPO / "activemount"
+    subpackages = sorted(".".join(p.parent.relative_to(REPO).parts) for p in pkg.rglob("__init__.py"))
+    top = sorted(f"activemount.{p.stem}" for p in pkg.glob("*.py") if not p.stem.startswith("_"))
+    shims = set(MODULES_MOVED)
+    targets = [t for t in subpackages + top if t != "activemount" and t not in shims]
+    assert {"activemount.cli", "activemount.io", "activemount.io.fmu", "activemount.sweep"} <= set(targets)
+    code = textwrap.dedent(f"""
+        import importlib, sys
+        targets = {targets!r}
+        bad = []
+        for t in sorted(targets, key=lambda t: t.count(".")):
+            parent, child = t.rsplit(".", 1)
+            p = importlib.import_module(parent)
+            if t not in sys.modules and child not in dir(p):
+                bad.append(t + " not listed")
+        for t in targets:
+            parent, child = t.rsplit(".", 1)
+            try:
+                ok = getattr(importlib.import_module(parent), child) is importlib.import_module(t)
+            except AttributeError as exc:
+                ok = exc
+            if ok is not True:
+                bad.append(f"{{t}}: {{ok}}")
+        print("; ".join(bad))
+    """)
+    out = subprocess.run([sys.executable, "-W", "error::DeprecationWarning", "-c", code], capture_output=True,
+                         text=True, timeout=120, cwd=REPO)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == ""
