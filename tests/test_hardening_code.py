@@ -22,6 +22,8 @@ PKG = Path(activemount.__file__).resolve().parent
 #: The only places that may load code, and why each is safe: (module, primitive) -> reason.
 ALLOWED = {
     ("activemount/_lazy.py", "importlib.import_module"): "the package's own submodules named in its export tables",
+    ("activemount/deprecation.py", "importlib.import_module"): "the package's own modules named in the constant "
+                                                               "tables MOVED_NAMES and MOVED_MODULES",
     ("activemount/cli/__init__.py", "importlib.import_module"): "the command modules listed in COMMAND_MODULES",
     ("activemount/io/design.py", "importlib.import_module"): "--plant-factory NAME=module:function typed by the user",
     ("activemount/io/design.py", "entry_points"): "installed packages' activemount.plant_factories entry points",
