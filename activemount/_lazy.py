@@ -49,9 +49,13 @@ def lazy_exports(package, table, deprecated=None):
                 raise ValueError(f"{package}: name {name!r} is exported twice")
             where[name] = (sub, name)
     for sub in table:
-        # A function named like its module (synthesis.lqg.lqg) wins over the module.
-        if sub.count(".") == 1 and sub[1:] not in where:
-            where[sub[1:]] = (sub, None)
+        if sub.count(".") != 1:
+            continue
+        if sub[1:] in where:
+            # Importing the submodule would rebind the package attribute to the module, so the name would
+            # mean the function or the module depending on what was imported first.
+            raise ValueError(f"{package}: exported name {sub[1:]!r} is also the name of its submodule")
+        where[sub[1:]] = (sub, None)
     deprecated = dict(deprecated or {})
     if both := sorted(set(deprecated) & set(where)):
         raise ValueError(f"{package}: names {both} are both exported and deprecated")

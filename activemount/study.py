@@ -405,7 +405,7 @@ def _synthesise(plan, system, band, device):
     study or an earlier one of this process, is not synthesised again.
     """
     from . import synthesis as syn
-    from .synthesis.lqg import lqg  # the function: syn.lqg is the submodule once it has been imported
+    from .synthesis import lqg
 
     jobs = []
     if plan.source == "generic":

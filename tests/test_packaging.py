@@ -24,3 +24,35 @@ def test_shipped_folders_are_package_data():
         pkg = f"activemount._shipped.{kind}"
         assert cfg["package-dir"][pkg] == kind and cfg["package-data"][pkg] == [pattern]
         assert any((REPO / kind).glob(pattern)), f"no {pattern} under {kind}/"
+
+
+def test_no_exported_name_is_rebound_by_importing_a_submodule():
+    # Importing a submodule sets the package attribute of that name to the module: an exported function
+    # named like a submodule (``synthesis.lqg`` once) would then depend on what was imported before.
+    # In a fresh interpreter: every exported name's object first, then after importing every submodule.
+    import subprocess
+    import sys
+
+    code = r'''
+import importlib, pkgutil, types
+import activemount
+packages, i = ["activemount"], 0
+while i < len(packages):
+    mod = importlib.import_module(packages[i]); i += 1
+    packages += [f"{mod.__name__}.{m.name}" for m in pkgutil.iter_modules(mod.__path__) if m.ispkg]
+before = {}
+for p in packages:
+    mod = importlib.import_module(p)
+    for n in mod.__all__:
+        before[p, n] = getattr(mod, n)
+for p in packages:
+    mod = importlib.import_module(p)
+    for m in pkgutil.iter_modules(mod.__path__):
+        if m.name != "__main__":  # runs the command line
+            importlib.import_module(f"{p}.{m.name}")
+bad = [f"{p}.{n}" for (p, n), obj in before.items() if getattr(importlib.import_module(p), n) is not obj]
+print(";".join(bad))
+'''
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip() == "", f"rebound by a submodule import: {out.stdout.strip()}"

@@ -19,8 +19,8 @@ import pytest
 from activemount import synthesis as syn
 from activemount.active_input import actuator_limits
 from activemount.io.design import load_design, run_design
+from activemount.synthesis import lqg
 from activemount.synthesis.loop import close_loop
-from activemount.synthesis.lqg import lqg  # the function (syn.lqg is the module once it is imported)
 
 from helpers import REPO
 

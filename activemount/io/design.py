@@ -459,7 +459,7 @@ class Design:
         deadline.  Synthesis errors (a failed precondition, a solver that
         failed or ran out of time) name the design file.
         """
-        from ..synthesis.lqg import lqg
+        from ..synthesis import lqg
         from ..synthesis.synthesize import h2, hinf
 
         with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):

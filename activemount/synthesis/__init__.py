@@ -21,7 +21,7 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".device": ["SystemDevice"],
     ".evaluation": ["evaluate_design"],
     ".loop": ["close_loop", "controller_signals"],
-    ".lqg": ["lqg"],
+    ".linear_quadratic": ["lqg"],
     ".plant": ["GeneralizedPlant", "as_generalized_plant", "generalized_plant", "lower_lft"],
     ".preconditions": ["check_preconditions"],
     ".result": ["ClosedLoopEvaluation", "DesignResult", "grid_hinf_norm", "h2_norm", "hinf_norm", "is_stable"],
