@@ -20,7 +20,9 @@ nonlinear model), stated at each test with the values measured when written.
 from __future__ import annotations
 
 import bisect
+import os
 import shutil
+import stat
 import zipfile
 
 import control
@@ -36,6 +38,7 @@ from activemount import __version__
 from activemount.errors import ParameterError
 from activemount.io import design_closed_loop, export_fmu, exportable
 from activemount.io.fmu import BuildError, ToolchainError
+from activemount.io.fmu.export import DEFAULT_TOLERANCE, FMU_ACCURACY
 from activemount.mounts import (
     MOUNT_D,
     MOUNT_D_FREE,
@@ -375,6 +378,24 @@ class _model_exchange:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+@pytest.mark.parametrize("key", list(LINEAR))
+def test_linear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built, key):
+    # An importer that integrates the FMU at its DefaultExperiment tolerance (fmpy reads it when given no
+    # relative_tolerance) must reproduce the package's response to the accuracy the docs state for model
+    # exchange, FMU_ACCURACY["linear"] = 1e-6 of each output's peak (docs/theory.md, section 17.4).  Measured at
+    # DEFAULT_TOLERANCE = 1e-11: 3.0e-7 (plant, step), 1.3e-7 (closed loop), 4e-8 (hydraulic mounts); the
+    # former default 1e-6 left the plant 1.2e-2 off.
+    res, spec = built(key)
+    assert float(read_model_description(str(res.path)).defaultExperiment.tolerance) == DEFAULT_TOLERANCE
+    sys = spec.system
+    t_end = 0.12
+    t = np.arange(round(t_end / H) + 1) * H
+    cols = _inputs(sys.input_labels, "step", t)
+    ref = control.forced_response(control.c2d(sys, H, "zoh"), t, np.array(list(cols.values())))
+    me = _simulate(res.path, "ModelExchange", _staircase(t, cols), list(sys.output_labels), t_end)
+    assert _peak_rel_err(me, np.atleast_2d(np.asarray(ref.outputs))) < FMU_ACCURACY["linear"]
+
+
 # ------------------------------------------------------------------ the nonlinear Mount D model
 NONLINEAR_CASES = [
     ("loading step 0 -> 3.7 mm", step_excitation(0.0, 3.7, 0.01), 0.25),
@@ -408,6 +429,28 @@ def test_nonlinear_fmu_with_held_inputs_equals_activemount_simulate(built, case)
     F_cs = MOUNT_D_NONLINEAR.k_r * np.r_[x[0], x[:-1]] + MOUNT_D_NONLINEAR.b_r * np.r_[xd[0], xd[:-1]] + \
         MOUNT_D_NONLINEAR.A_r * p1
     assert np.max(np.abs(cs[0] - F_cs)) < 1e-5 * peak_F
+
+
+@pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
+def test_nonlinear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built, case):
+    # As for the linear FMUs, at the accuracy the docs state for the nonlinear model in model exchange,
+    # FMU_ACCURACY["nonlinear"] = 1e-5 of the peak change of force and pressure.  Measured at the default
+    # 1e-11: up to 7e-7 (pressure, unloading step); the former default 1e-6 left it 1.1e-2 off.  The FMU's own
+    # co-simulation integrator takes the same tolerance from fmpy (rtol 1e-11, atol 1e-14): up to 3.5e-7.
+    _, exc, t_end = case
+    res, _ = built("nonlinear")
+    assert float(read_model_description(str(res.path)).defaultExperiment.tolerance) == DEFAULT_TOLERANCE
+    t = np.arange(round(t_end / H) + 1) * H
+    x, xd = exc.x(t), exc.x_dot(t)
+    ref = simulate(MOUNT_D_NONLINEAR, HeldExcitation(t, x, xd), t_end, dt=H, rtol=1e-11)
+    F, p1 = ref.signal("F_T"), ref.signal("p_1")
+    peak_F, peak_p = np.max(np.abs(F - F[0])), np.max(np.abs(p1 - p1[0])) + 1.0
+    cols = {"x": x, "x_dot": xd}
+    me = _simulate(res.path, "ModelExchange", _staircase(t, cols), ["F_T", "p_1"], t_end)
+    assert np.max(np.abs(me[0] - F)) < FMU_ACCURACY["nonlinear"] * peak_F
+    assert np.max(np.abs(me[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
+    cs = _simulate(res.path, "CoSimulation", _table(t, cols), ["p_1"], t_end)
+    assert np.max(np.abs(cs[0] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
 
 
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
@@ -488,6 +531,39 @@ def test_nonlinear_parameters_are_tunable_and_checked(built, capsys):
     with pytest.raises(FMICallException):
         _cosim_interpolating(res.path, t[:3], {"x": 0 * t[:3], "x_dot": 0 * t[:3]}, ["F_T"], {"C_10": -1e-11})
     assert "parameter C_10 = -1e-11 must be > 0" in capsys.readouterr().out
+
+
+# ------------------------------------------------------------------ the written file
+def _umask():
+    """The process's umask (reading it means setting it: set it back at once)."""
+    old = os.umask(0o022)
+    os.umask(old)
+    return old
+
+
+@pytest.fixture(params=[0o022, 0o002, 0o077], ids=lambda m: f"umask {m:03o}")
+def umask(request):
+    """Run the test under the umask of the parameter, then restore the process's."""
+    old = os.umask(request.param)
+    try:
+        yield request.param
+    finally:
+        os.umask(old)
+
+
+def test_fmu_gets_the_mode_of_a_newly_created_file(umask, tmp_path):
+    # Written beside the output and renamed onto it, the FMU must still get the mode any program's new file
+    # gets (open(..., "w"): 0o666 less the umask), not tempfile.mkstemp's owner-only 0o600.
+    res = export_fmu(VoigtElement(k=1e5, c=100.0), tmp_path / "v.fmu", compile=False)
+    assert stat.S_IMODE(res.path.stat().st_mode) == 0o666 & ~umask
+    (tmp_path / "reference").touch()  # what the umask gives a new file here, by the system's own rule
+    assert stat.S_IMODE(res.path.stat().st_mode) == stat.S_IMODE((tmp_path / "reference").stat().st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["reference", "v.fmu"]  # no temporary file left
+
+
+def test_compiled_fmu_gets_the_mode_of_a_newly_created_file(built):
+    res, _ = built("voigt")
+    assert stat.S_IMODE(res.path.stat().st_mode) == 0o666 & ~_umask()
 
 
 # ------------------------------------------------------------------ source FMU, errors

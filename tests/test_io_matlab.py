@@ -67,3 +67,18 @@ def test_nonlinear_model_and_bad_paths_are_refused(tmp_path):
     with pytest.raises(ParameterError, match="known model"):
         export_mat("mount_Q", tmp_path / "n.mat")
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o002, 0o077], ids=lambda m: f"umask {m:03o}")
+def test_mat_file_gets_the_mode_of_a_newly_created_file(tmp_path, umask):
+    # Written beside the output and renamed onto it: the mode must still be a new file's, 0o666 less the umask.
+    import os
+    import stat
+
+    old = os.umask(umask)
+    try:
+        out = export_mat("mount_D", tmp_path / "m.mat")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask
+    assert [p.name for p in tmp_path.iterdir()] == ["m.mat"]  # no temporary file left

@@ -8,7 +8,7 @@ from activemount.errors import SystemFileError
 from activemount.io import system_from_dict
 from activemount.mounts import MOUNT_D
 
-from helpers import BAD, GOOD
+from helpers import BAD, GOOD, REPO
 
 
 def test_good_file_round_trip(tmp_path):
@@ -161,3 +161,37 @@ def test_requirements_in_a_system_file_are_checked_on_load(tmp_path):
     p.write_text(GOOD + '\n[[requirements]]\nquantity = "frequency"\nmode = "w"\nlower = 5.0\n')
     with pytest.raises(SystemFileError, match=r"requirements\[0\].*'mode' = 'w'"):
         am.load_system(p)
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o002, 0o077], ids=lambda m: f"umask {m:03o}")
+def test_written_system_file_gets_the_mode_of_a_newly_created_file(tmp_path, umask):
+    # Written beside the output and renamed onto it: the mode must still be a new file's, 0o666 less the umask
+    # (tempfile.mkstemp's 0o600 would make a shared system file private to its writer).
+    import os
+    import stat
+
+    from activemount.io.system import write_system
+
+    s = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+    old = os.umask(umask)
+    try:
+        p = write_system(s, tmp_path / "s.toml")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(p.stat().st_mode) == 0o666 & ~umask
+    assert [q.name for q in tmp_path.iterdir()] == ["s.toml"]  # no temporary file left
+
+
+def test_a_failed_system_write_leaves_no_file(tmp_path, monkeypatch):
+    from activemount.errors import ParameterError
+    from activemount.io.system import write_system
+
+    s = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+
+    def fail(*a, **k):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("os.replace", fail)
+    with pytest.raises(ParameterError, match=r"s\.toml: cannot write the system file \(No space left on device\)"):
+        write_system(s, tmp_path / "s.toml")
+    assert list(tmp_path.iterdir()) == []

@@ -15,13 +15,19 @@ stiffness, rate-table and profile CSVs) goes through :func:`read_toml` or
 
 TOML problems raise :class:`~activemount.errors.SystemFileError`, CSV problems
 :class:`~activemount.errors.DataFileError`; both are ``ValueError``.
+
+Files the package writes in one piece (system files, FMUs, ``.mat`` files) go
+through :func:`atomic_output`: written beside the target and renamed onto it,
+with the mode of any newly created file (``0o666`` less the umask).
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import os
 import re
+import secrets
 import stat
 import tomllib
 from dataclasses import dataclass, field
@@ -38,6 +44,7 @@ __all__ = [
     "read_csv",
     "CsvTable",
     "resolve_relative",
+    "atomic_output",
     "MAX_TOML_BYTES",
     "MAX_CSV_BYTES",
     "MAX_CSV_ROWS",
@@ -233,6 +240,72 @@ def resolve_relative(base_dir, name):
     """
     p = Path(name)
     return p if p.is_absolute() or base_dir is None else Path(base_dir) / p
+
+
+# ----------------------------------------------------------------------------- writing
+def _new_file_beside(path):
+    """``(fd, name)`` of a new, empty, uniquely named file in ``path``'s folder, open for writing.
+
+    Created with mode ``0o666`` like any file a program opens for writing, so the umask (and a folder's
+    default ACL) decides its permissions; :func:`tempfile.mkstemp` would make it ``0o600``, private to the
+    owner, which an atomic rename would then carry onto the output.
+    """
+    folder = path.parent if str(path.parent) else Path(".")
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+    for _ in range(100):
+        name = folder / f".{path.name}.{secrets.token_hex(6)}.tmp"
+        try:
+            return os.open(name, flags, 0o666), name
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"{folder}: no free temporary name for {path.name} after 100 tries")
+
+
+@contextlib.contextmanager
+def atomic_output(path):
+    """Write a file in one piece: yield a new temporary path beside ``path``, rename it onto ``path`` on success.
+
+    A reader never sees half a file, and a failed or interrupted write leaves
+    ``path`` as it was and no temporary file behind.  The temporary file is
+    created empty with mode ``0o666`` (the umask applies), so the output gets
+    the permissions of any newly created file (``0o644`` under the usual umask
+    ``022``), not the owner-only ``0o600`` of :func:`tempfile.mkstemp`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write; its folder must exist.
+
+    Yields
+    ------
+    Path
+        The temporary file (empty) to write to, by name; the writer may reopen
+        or truncate it, which keeps its mode.
+
+    Raises
+    ------
+    OSError
+        When the folder cannot be written or the rename fails (the caller turns
+        it into a message naming the file).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "out.txt"
+    >>> with atomic_output(target) as tmp:
+    ...     _ = tmp.write_text("done\\n")
+    >>> target.read_text(), sorted(p.name for p in target.parent.iterdir())
+    ('done\\n', ['out.txt'])
+    """
+    path = Path(path)
+    fd, tmp = _new_file_beside(path)
+    os.close(fd)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
 
 
 # ----------------------------------------------------------------------------- CSV

@@ -44,6 +44,7 @@ def export_mat(model, path, *, amplitude_mm=None, regime="low", name=None):
 
     from ..errors import ParameterError
     from .exports import exportable, package_version, signal_unit
+    from .files import atomic_output
     from .fmu.build import check_output_path
 
     out = check_output_path(path, ".mat")
@@ -70,5 +71,7 @@ def export_mat(model, path, *, amplitude_mm=None, regime="low", name=None):
         "InputUnit": units(sys.input_labels), "OutputUnit": units(sys.output_labels),
         "StateUnit": units(sys.state_labels),
         "description": spec.description, "generator": f"activemount {package_version()}"}
-    scipy.io.savemat(str(out), data, format="5", oned_as="column")
+    # Written beside the output and renamed onto it (no half-written file; the mode of any new file).
+    with atomic_output(out) as tmp:
+        scipy.io.savemat(str(tmp), data, format="5", oned_as="column")
     return out

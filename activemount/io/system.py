@@ -51,8 +51,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
-import tempfile
 import warnings
 from pathlib import Path
 
@@ -64,7 +62,7 @@ from ..system.geometry import AXIS_NAMES
 from ..system.model import Base, BaseFRF, Mount, MountingSystem, Powertrain
 from ..validation import check, check_text
 from .elements import MODELS, element_from_spec, take_keys
-from .files import read_toml
+from .files import atomic_output, read_toml
 
 __all__ = ["load_system", "system_from_dict", "wrap_errors", "system_to_dict", "write_system", "toml_text"]
 
@@ -511,7 +509,8 @@ def write_system(system, path, *, header=None, requirements=None, static=None, d
     """Write a complete system file that :func:`load_system` reads back into the same system.
 
     The file is written to a temporary file beside ``path`` and renamed into
-    place, so a reader never sees half a file.
+    place, so a reader never sees half a file; it gets the mode of any newly
+    created file (``0o666`` less the umask).
 
     Parameters
     ----------
@@ -545,14 +544,9 @@ def write_system(system, path, *, header=None, requirements=None, static=None, d
     path = Path(path)
     text = toml_text(system_to_dict(system, requirements=requirements, static=static, description=description),
                      header=header)
-    tmp = None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
+        with atomic_output(path) as tmp:
+            tmp.write_text(text, encoding="utf-8")
     except OSError as exc:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
         raise ParameterError(f"{path}: cannot write the system file ({exc.strerror or exc})") from None
     return path

@@ -16,6 +16,7 @@ import tempfile
 from pathlib import Path
 
 from ...errors import ActiveMountError, ParameterError
+from ..files import atomic_output
 
 # Public: the errors a user may catch and the toolchain check; the rest serves export_fmu.
 __all__ = ["BuildError", "ToolchainError", "find_toolchain"]
@@ -180,13 +181,8 @@ def write_fmu(out, files, identifier, *, compile=True, timeout_s=600.0):
             built = list((root / "binaries" / plat).glob(f"{identifier}.*"))
             if not built:
                 raise BuildError(f"the build wrote no binary {identifier}.* under binaries/{plat}")
-        # Build into the output folder, then rename: a failed or interrupted export leaves no broken file.
-        fd, partial = tempfile.mkstemp(prefix=f".{out.name}.", dir=out.parent if str(out.parent) else ".")
-        os.close(fd)
-        try:
-            create_zip_archive(partial, root)
-            os.replace(partial, out)
-        finally:
-            if os.path.exists(partial):
-                os.unlink(partial)
+        # Build into the output folder, then rename: a failed or interrupted export leaves no broken file,
+        # and the FMU gets the mode of any new file (0o666 less the umask).
+        with atomic_output(out) as partial:
+            create_zip_archive(str(partial), root)
     return plat

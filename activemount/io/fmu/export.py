@@ -8,10 +8,24 @@ from pathlib import Path
 
 from ...validation import check
 
-__all__ = ["DEFAULT_STEP_SIZE_S", "FmuExport", "export_fmu"]
+__all__ = ["DEFAULT_STEP_SIZE_S", "DEFAULT_TOLERANCE", "FMU_ACCURACY", "FmuExport", "export_fmu"]
 
 #: Default communication step of the exported FMUs (s); the linear FMUs carry their exact discretisation for it.
 DEFAULT_STEP_SIZE_S = 1e-4
+
+#: Accuracy the package states for its FMUs in an importer that integrates them (model exchange): the largest
+#: error relative to each output's peak against the package's own response to the same input (docs/theory.md,
+#: section 17.4), for the linear blocks, plants and closed loops and for the nonlinear mount.
+FMU_ACCURACY = {"linear": 1e-6, "nonlinear": 1e-5}
+
+#: Relative tolerance of the FMUs' default experiment (``DefaultExperiment tolerance``), which an importer's
+#: integrator (fmpy's CVode in model exchange) and the nonlinear FMU's own co-simulation integrator use unless
+#: told otherwise.  CVode's error, relative to the output's peak, measured at most 4e4 times its tolerance on
+#: the shipped models under step and sine inputs held over 0.1 ms samples (the 6-DOF plant's step; the
+#: nonlinear mount 3.3e4 on the unloading step): 1e-6 (the former default) left the plant 1.2 % off.  The
+#: tolerance meeting :data:`FMU_ACCURACY` is at most 1e-6 / 4e4 = 2.5e-11; 1e-11 gives 3e-7 (plant) and
+#: 7e-7 (nonlinear).
+DEFAULT_TOLERANCE = 1e-11
 
 
 @dataclass(frozen=True)
@@ -161,7 +175,7 @@ def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_
     description = f"{spec.description}; exported by activemount {version}"
     xml, guid = model_description(model_name=spec.name, identifier=spec.name, description=description,
                                   variables=variables, sources=sources, step_size_s=step_size_s,
-                                  stop_time_s=1.0, tolerance=1e-6, version=version, n_states=n_states)
+                                  stop_time_s=1.0, tolerance=DEFAULT_TOLERANCE, version=version, n_states=n_states)
     files = {"modelDescription.xml": xml, "documentation/index.html": _documentation(spec, variables, step_size_s)}
     for f in (*fixed, "am_model.h"):
         files[f"sources/{f}"] = (CSRC / f).read_text(encoding="utf-8")
