@@ -382,6 +382,15 @@ class ActuatorCheck(Result):
             force_n=self.force_n, ok=self.ok, violations=self.violations,
         ))
 
+    def _display_facts(self):
+        """The band (Hz), the largest stroke (mm) and whether every limit holds."""
+        f = self.f_hz
+        if f.size == 0:
+            return [(None, "no frequency")]
+        return [("f", f"{f.size}, {f.min():.4g}-{f.max():.4g} Hz"),
+                ("largest stroke", f"{1e3 * np.max(self.stroke_m):.4g} mm"),
+                (None, "every limit holds" if np.all(self.ok) else "a limit is exceeded")]
+
     def summary(self):
         """Largest stroke, pressure and force per input against the limits, and every violation."""
         if self.f_hz.size == 0:
@@ -875,6 +884,16 @@ class SinusoidalInputResult(Result):
             limits=None if self.limits is None else [lim.to_dict() for lim in self.limits],
             check=None if self.check is None else self.check.to_dict(),
         ))
+
+    def _display_facts(self):
+        """Frequencies (Hz), the excitation, the band's reduction (dB) and whether the limits hold."""
+        f = self.f_hz
+        facts = [("frequencies", f"{f.size}, {f.min():.4g}-{f.max():.4g} Hz"),
+                 ("excitation", f"{self.excitation} = {_fmt_amplitude(self.amplitude)} {self.excitation_unit}"),
+                 ("reduction", f"{self.reduction_db_band:.4g} dB")]
+        if self.check is not None:
+            facts.append((None, "within the device limits" if np.all(self.check.ok) else "a device limit is exceeded"))
+        return facts
 
     def summary(self):
         """Band reduction, largest stroke, where limits bind, infeasible frequencies and limit violations."""

@@ -7,7 +7,11 @@ designs, sweeps, fits, transients) share the protocol of :class:`Result`:
   infinity (a non-finite number becomes ``None``), frequencies in Hz under keys
   named ``f_hz`` or ``*_hz``;
 * ``summary()``: the text a person reads (``str(result)`` is the same);
-* ``plot(ax=None, ...)``: a matplotlib figure, imported only when called.
+* ``plot(ax=None, ...)``: a matplotlib figure, imported only when called;
+* ``repr(result)``: one short line, ``<ClassName: key facts>`` (a few numbers,
+  never the arrays), and ``_repr_html_()`` the same facts as a small HTML table
+  for notebooks; both from the class's :meth:`Result._display_facts` (by
+  default the first line of ``summary()``).
 
 Frequency axes are attributes named ``f_hz``; frequency-response arrays are
 shaped ``(output, input, frequency)``, as python-control's
@@ -17,13 +21,17 @@ shaped ``(output, input, frequency)``, as python-control's
 from __future__ import annotations
 
 import dataclasses
+import html
 import json
 import math
 import numbers
 
 import numpy as np
 
-__all__ = ["Result", "json_safe", "dumps", "complex_to_dict"]
+__all__ = ["Result", "json_safe", "dumps", "complex_to_dict", "REPR_MAX_CHARS"]
+
+#: Longest ``repr`` of a result (characters); longer facts are cut with "...".
+REPR_MAX_CHARS = 160
 
 
 def complex_to_dict(z):
@@ -119,12 +127,50 @@ def dumps(value, **kwargs):
     return json.dumps(json_safe(value), allow_nan=False, **kwargs)
 
 
+def _clip(text, n):
+    """``text`` on one line, cut to ``n`` characters with "..." when longer."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= n else text[: max(n - 3, 0)].rstrip() + "..."
+
+
 class Result:
     """Mixin of the result protocol (see the module docstring).
 
     Subclasses implement :meth:`to_dict` and :meth:`summary`, and
-    :meth:`plot` where a figure makes sense.
+    :meth:`plot` where a figure makes sense; they may override
+    :meth:`_display_facts` to choose what ``repr`` and the notebook table show.
+    Every subclass gets this class's ``__repr__`` even when it is a dataclass
+    (whose generated ``__repr__`` would print every array), unless it defines
+    its own.
     """
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        # In the class's own namespace before @dataclass runs, so the decorator keeps it (it never replaces a
+        # __repr__ the class defines).
+        if "__repr__" not in cls.__dict__:
+            cls.__repr__ = Result.__repr__
+
+    def _display_facts(self):
+        """The key facts of the short display: ``[(label, text), ...]`` (label ``None``: the text alone).
+
+        The default is the first line of :meth:`summary`; numbers are given to
+        4 significant digits (``:.4g``) with their unit, frequencies in Hz.
+        """
+        first = next((ln for ln in self.summary().splitlines() if ln.strip()), "")
+        return [(None, first.strip())]
+
+    def __repr__(self):
+        name = type(self).__name__
+        facts = [f"{label} {text}" if label else str(text) for label, text in self._display_facts()]
+        return _clip(f"<{name}: {', '.join(facts)}>", REPR_MAX_CHARS - 1).removesuffix(">") + ">"
+
+    def _repr_html_(self):
+        """The key facts as a small HTML table (notebooks show it instead of the ``repr``)."""
+        rows = "".join(f"<tr><th>{html.escape(str(label or 'summary'))}</th><td>{html.escape(_clip(text, 300))}</td>"
+                       "</tr>" for label, text in self._display_facts())
+        return (f'<table class="activemount-result"><caption>{html.escape(type(self).__name__)}</caption>'
+                f"<tbody>{rows}</tbody></table>")
 
     def to_dict(self):
         """JSON-ready data of the result (see :func:`json_safe`)."""

@@ -87,3 +87,108 @@ def test_every_result_has_the_protocol(result):
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+# ----------------------------------------------------------------- short display: repr and the notebook table
+def _peak_force(r):
+    return max(float(np.max(np.abs(resp.signal("F_T")))) for resp in r.responses)
+
+
+#: Per result: the key numbers (as text) its short display must show, computed here from the result's public
+#: attributes (numbers to 4 significant digits with ``:.4g``, the display's stated format; ranges ``lo-hi``).
+KEY_FACTS = {
+    "modes": lambda r: [f"{r.n_modes} complex", f"{r.natural_frequency_hz.min():.4g}-"
+                        f"{r.natural_frequency_hz.max():.4g} Hz"],
+    "real_modes": lambda r: [f"{r.n_modes} real", f"{r.natural_frequency_hz.min():.4g}-"
+                             f"{r.natural_frequency_hz.max():.4g} Hz"],
+    "decoupling": lambda r: [f"{r.f_hz.min():g}-{r.f_hz.max():g} Hz"],
+    "parametric": lambda r: [r.parameter, f"{r.values.min():.4g}", f"{r.values.max():.4g}",
+                             f"{r.natural_frequency_hz.min():.4g}-{r.natural_frequency_hz.max():.4g} Hz"],
+    "transients": lambda r: [f"{_peak_force(r):.4g} N", *r.labels],
+    "quasilinear_fit": lambda r: [f"{r.f_band_hz[0]:g}-{r.f_band_hz[1]:g} Hz", f"'{r.regime}'"],
+    "rational_fit": lambda r: [f"order {r.order}", f"{r.f_hz.size}",
+                               f"{100 * np.sqrt(np.mean(np.abs(r.K_fit / r.K_data - 1) ** 2)):.4g} %"],
+    "passivity": lambda r: ["passive" if r.passive else "NOT passive", f"{r.static_stiffness:.4g} N/m",
+                            f"{r.grid_min_loss_angle_deg:.4g} deg"],
+    "load_sensing": lambda r: [f"{r.f_hz.min():g}-{r.f_hz.max():g} Hz",
+                               f"{100 * np.max(np.abs(r.estimate - r.true) / np.abs(r.true)):.3g} %"],
+    "sinusoidal_input": lambda r: [f"{r.f_hz.size}", f"{r.f_hz.min():.4g}-{r.f_hz.max():.4g} Hz",
+                                   f"{r.reduction_db_band:.4g} dB"],
+    "actuator_check": lambda r: [f"{r.f_hz.min():.4g}-{r.f_hz.max():.4g} Hz", f"{1e3 * np.max(r.stroke_m):.4g} mm"],
+    "engine": lambda r: [f"{r.cylinders} cylinders", f"{r.strokes}-stroke"],
+    "harmonic_fxlms": lambda r: [f"{r.rpm.size} speeds", f"{r.rpm.min():g}-{r.rpm.max():g} rpm"],
+    "design": lambda r: [f"norm {r.achieved_norm:.4g}", f"controller order {r.controller.nstates}", r.name],
+    "closed_loop_evaluation": lambda r: [f"{v:.4g} dB" for v in r.band_reduction_db.values()],
+}
+
+
+def test_every_result_has_its_key_facts_listed():
+    assert set(KEY_FACTS) == {n for n, _ in RESULTS}
+
+
+@pytest.mark.parametrize("result", [r for _, r in RESULTS], ids=[n for n, _ in RESULTS])
+def test_repr_is_one_short_line_with_the_key_facts(result):
+    name = next(n for n, r in RESULTS if r is result)
+    text = repr(result)
+    assert "\n" not in text and len(text) <= 160, (len(text), text)  # 160: REPR_MAX_CHARS, the stated bound
+    assert text.startswith(f"<{type(result).__name__}: ") and text.endswith(">"), text
+    for fact in KEY_FACTS[name](result):
+        assert fact in text, (fact, text)
+
+
+@pytest.mark.parametrize("result", [r for _, r in RESULTS], ids=[n for n, _ in RESULTS])
+def test_html_display_is_a_small_well_formed_table_with_the_key_facts(result):
+    import html
+    import xml.etree.ElementTree as ET
+
+    name = next(n for n, r in RESULTS if r is result)
+    page = result._repr_html_()
+    assert len(page) < 2000, len(page)
+    root = ET.fromstring(page)  # well-formed (raises otherwise): text escaped, every element closed
+    assert root.tag == "table" and root.find("caption").text == type(result).__name__
+    rows = root.findall("./tbody/tr")
+    assert rows and all(len(tr) == 2 and tr[0].tag == "th" and tr[1].tag == "td" for tr in rows)
+    cells = ", ".join(f"{tr[0].text} {''.join(tr[1].itertext())}" for tr in rows)  # "label value", as the repr
+    for fact in KEY_FACTS[name](result):
+        assert fact in cells, (fact, cells)
+    assert html.unescape(page).count("<table") == 1
+
+
+def test_html_display_escapes_text():
+    import xml.etree.ElementTree as ET
+
+    class Odd(Result):
+        def summary(self):
+            return "a <b> & 'c' \"d\"\nsecond line"
+
+    page = Odd()._repr_html_()
+    assert ET.fromstring(page).find("./tbody/tr/td").text == "a <b> & 'c' \"d\""
+    assert repr(Odd()) == "<Odd: a <b> & 'c' \"d\">"
+
+
+def test_every_result_class_gets_the_short_repr_even_as_a_dataclass():
+    # @dataclass writes a __repr__ of every field (24 kB for a design) unless the class has its own: the mixin
+    # puts its __repr__ in each subclass's namespace first.  Every Result subclass of the package is checked.
+    import importlib
+    import pkgutil
+
+    for mod in pkgutil.walk_packages(am.__path__, "activemount."):
+        if ".cli" not in mod.name and not mod.name.endswith("__main__"):
+            importlib.import_module(mod.name)
+
+    def subclasses(cls):
+        for sub in cls.__subclasses__():
+            yield sub
+            yield from subclasses(sub)
+
+    found = [c for c in subclasses(Result) if c.__module__.startswith("activemount.")]
+    assert len(found) >= 20
+    assert all(c.__repr__ is Result.__repr__ for c in found), [c.__name__ for c in found
+                                                               if c.__repr__ is not Result.__repr__]
+    long_line = "x" * 500
+
+    class Long(Result):
+        def summary(self):
+            return long_line
+
+    assert len(repr(Long())) == 160 and repr(Long()).endswith("...>")

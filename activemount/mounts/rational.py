@@ -262,6 +262,12 @@ class PassivityCheck(Result):
         """True when neither test finds ``Im K < 0`` and ``K(0) >= 0``."""
         return not self.violation_bands_hz and self.grid_min_loss_angle_deg >= 0 and self.static_stiffness >= 0
 
+    def _display_facts(self):
+        """The verdict, the smallest loss angle (deg) and ``K(0)`` (N/m)."""
+        return [(None, "passive" if self.passive else "NOT passive"),
+                ("smallest loss angle", f"{self.grid_min_loss_angle_deg:.4g} deg"),
+                ("K(0)", f"{self.static_stiffness:.4g} N/m")]
+
     def summary(self):
         bands = ", ".join(f"{lo:.4g}-{hi:.4g} Hz" for lo, hi in self.violation_bands_hz) or "none"
         return (f"passivity: {'passive' if self.passive else 'NOT passive'}; Im K < 0 bands (analytic): {bands}; "
@@ -447,6 +453,15 @@ class RationalFit(Result):
     @property
     def max_loss_angle_error_deg(self):
         return float(np.max(np.abs(self.loss_angle_error_deg)))
+
+    def _display_facts(self):
+        """Order, points and band (Hz), the RMS error (percent) and passivity."""
+        facts = [("order", f"{self.order}"), ("points", f"{self.f_hz.size}"),
+                 ("f", f"{self.f_hz.min():.4g}-{self.f_hz.max():.4g} Hz"),
+                 ("rms error", f"{100 * self.rms_error:.4g} %")]
+        if self.passivity is not None:
+            facts.append((None, "passive" if self.passivity.passive else "NOT passive"))
+        return facts
 
     def summary(self):
         lines = [f"rational fit of {self.f_hz.size} points, {self.f_hz[0]:g}-{self.f_hz[-1]:g} Hz: order "

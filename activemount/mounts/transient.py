@@ -453,6 +453,12 @@ class TransientComparison(Result):
                             p_1_min_pa=float(p1.min()), p_1_max_pa=float(p1.max())))
         return out
 
+    def _display_facts(self):
+        """The models compared and the largest transmitted force (N)."""
+        ext = self._extremes()
+        peak = max((max(abs(e["F_T_min_n"]), abs(e["F_T_max_n"])) for e in ext), default=0.0)
+        return [("models", f"{len(ext)} ({', '.join(map(str, self.labels))})"), ("peak |F_T|", f"{peak:.4g} N")]
+
     def summary(self):
         """Per model: the range and final value of the transmitted force and the upper-chamber pressure."""
         lines = [f"{'model':28s} {'F_T min (N)':>12s} {'F_T max (N)':>12s} {'F_T final (N)':>14s} "

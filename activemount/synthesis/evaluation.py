@@ -190,6 +190,13 @@ class ClosedLoopEvaluation(Result):
             peak_stroke_m=self.peak_stroke_m, peak_stroke_hz=self.peak_stroke_hz, stroke_limit_m=self.stroke_limit_m,
             bounds=by_band(self.bounds), actuators=actuators, violations=self.violations, notes=self.notes))
 
+    def _display_facts(self):
+        """The reduction in each band (dB) and the worst amplification (dB, Hz)."""
+        facts = [(f"reduction {_band_key(b)}", f"{self.band_reduction_db[b]:.4g} dB") for b in self.bands_hz
+                 if b in self.band_reduction_db]
+        return facts + [("worst amplification", f"{self.worst_amplification_db:+.4g} dB at "
+                                                f"{self.worst_amplification_hz:.4g} Hz")]
+
     def summary(self):
         """The judging figures in words."""
         amp = "" if self.torque_nm is None else f", torque {self.torque_nm:g} N m"

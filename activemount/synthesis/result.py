@@ -356,6 +356,13 @@ class DesignResult(Result):
             d["evaluation"] = self.evaluate().to_dict()
         return json_safe(d)
 
+    def _display_facts(self):
+        """Name, objective and method, the achieved norm, the controller's order and the loop's stability."""
+        kind = {"hinf": "H-infinity", "h2": "H2", "lqg": "LQG"}[self.objective]
+        return [(None, f"{self.name or 'design'}"), (None, f"{kind} by {self.method}"),
+                ("norm", f"{self.achieved_norm:.4g}"), ("controller order", f"{self.controller.nstates}"),
+                ("closed loop", "stable" if self.stable else "UNSTABLE")]
+
     def summary(self):
         """Human-readable multi-line summary."""
         kind = {"hinf": "H-infinity", "h2": "H2", "lqg": "LQG (H2 norm)"}[self.objective]

@@ -152,6 +152,15 @@ class ModeResult(Result):
         warn_renamed("table()", "summary()", "ModeResult", "method", stacklevel=3)
         return self.summary()
 
+    def _display_facts(self):
+        """Number and kind of modes, their frequency range (Hz) and the roll mode."""
+        f = self.natural_frequency_hz
+        if f.size == 0:
+            return [("modes", f"0 {self.kind}")]
+        r = self.roll_mode
+        return [("modes", f"{f.size} {self.kind}"), ("f", f"{f.min():.4g}-{f.max():.4g} Hz"),
+                ("roll mode", f"{r + 1} at {f[r]:.4g} Hz")]
+
     def summary(self):
         """Mode table as text: frequency, damping, dominant DOF, KED per DOF, TRA, internal modes."""
         names = self.dof_names

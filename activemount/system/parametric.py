@@ -105,6 +105,13 @@ class ParametricModes(Result):
     dominant_dof: list
     roll_tra_share: np.ndarray
 
+    def _display_facts(self):
+        """The parameter, its values, the number of modes and their frequency range (Hz)."""
+        f, v = self.natural_frequency_hz, self.values
+        return [("parameter", f"{self.mount}.{self.parameter}"),
+                ("values", f"{v.size} from {v.min():.4g} to {v.max():.4g}"), ("modes", f"{f.shape[1]}"),
+                ("f", f"{f.min():.4g}-{f.max():.4g} Hz")]
+
     def summary(self):
         """Natural frequencies (Hz) of every mode at each parameter value, and the roll mode's TRA share."""
         lines = [f"{self.mount}.{self.parameter}: " + " ".join(f"{'mode ' + str(r + 1):>9}"
