@@ -94,3 +94,44 @@ def test_frf_json_carries_units(capsys):
                          "engine_Fr", "engine_x_A", "engine_p_1", "--input", "engine_u", "--points", "3", "--json")
     d = json.loads(out)
     assert rc == 0 and [r["unit"] for r in d["responses"]] == ["N/m", "m/m", "Pa/m"]
+
+
+def test_frf_plot_has_one_axes_per_unit_each_labelled_with_it(capsys, tmp_path, monkeypatch):
+    # N/(N m), m/(N m) and rad/(N m) are three quantities: one magnitude axis each, never one axis for all.
+    import activemount.plotting as plotting
+
+    figures = []
+    real_save = plotting.save_figure
+
+    def keep(fig, path, **kw):
+        figures.append((fig, [(a.get_ylabel(), [ln.get_label() for ln in a.get_lines()]) for a in fig.axes]))
+        return real_save(fig, path, **kw)
+
+    monkeypatch.setattr(plotting, "save_figure", keep)
+    png = tmp_path / "frf.png"
+    rc, _, _ = run_cli(capsys, "frf", str(REPO / "systems" / "powertrain_1active_3passive.toml"), "--output",
+                       "engine_Fr", "front_Fq", "x", "rx", "--points", "20", "--png", str(png))
+    assert rc == 0 and png.stat().st_size > 0
+    expected = {"engine_Fr": "N/(N m)", "front_Fq": "N/(N m)", "x": "m/(N m)", "rx": "rad/(N m)"}  # per T in N m
+    (_, axes), = figures
+    assert len(axes) == len(set(expected.values()))
+    plotted = []
+    for ylabel, lines in axes:
+        unit = re.fullmatch(r"\|H\| \((.+)\)", ylabel)[1]
+        assert lines and all(expected[ln] == unit for ln in lines), (ylabel, lines)
+        plotted += lines
+    assert sorted(plotted) == sorted(expected)
+
+
+def test_plot_frf_refuses_an_output_without_a_unit_and_too_few_axes():
+    from activemount.plotting import new_figure, plot_frf
+
+    frd = am.load_system(SYS).frf(np.geomspace(1, 100, 5), outputs=["engine_Fr", "rx"], inputs=["T"])
+    with pytest.raises(ValueError, match="no unit for output.*rx"):
+        plot_frf(frd, units={"engine_Fr": "N/(N m)"})
+    _, ax = new_figure()
+    with pytest.raises(ValueError, match="2 units"):
+        plot_frf(frd, ax=ax, units={"engine_Fr": "N/(N m)", "rx": "rad/(N m)"})
+    import matplotlib.pyplot as plt
+
+    plt.close("all")

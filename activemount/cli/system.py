@@ -99,7 +99,9 @@ def run_frf(args):
     if args.png:
         from ..plotting import plot_frf, save_figure
 
-        save_figure(plot_frf(frd, title=f"{system.name}: response to {args.input} ({args.method})"), args.png)
+        # One axes per unit: N/(N m) and rad/(N m) are different quantities, never one magnitude axis.
+        save_figure(plot_frf(frd, title=f"{system.name}: response to {args.input} ({args.method})",
+                             units=dict(zip(frd.output_labels, out_units))), args.png)
     if args.json:
         from ..results import dumps
 

@@ -84,7 +84,8 @@ def plot_decoupling(result, ax=None):
     return fig
 
 
-def plot_frf(frds, labels=None, db_ref=None, ax=None, styles=None, input_index=0, title=None, xscale="log"):
+def plot_frf(frds, labels=None, db_ref=None, ax=None, styles=None, input_index=0, title=None, xscale="log",
+             units=None):
     """Magnitude of one or more FRDs (every output, one input) against frequency in Hz.
 
     Parameters
@@ -96,25 +97,50 @@ def plot_frf(frds, labels=None, db_ref=None, ax=None, styles=None, input_index=0
         Label prefix per FRD.
     db_ref : float, optional
         Plot ``20 log10(|H| / db_ref)`` (e.g. ``1.0`` for dB re 1 N) instead of ``|H|``.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in; a new figure when ``None``.
+    ax : matplotlib.axes.Axes or sequence of Axes, optional
+        Axes to draw in (one per unit with ``units``); a new figure when ``None``.
     styles : sequence of dict, optional
         Matplotlib line keywords per FRD (default solid, dashed, dotted, dash-dot).
     input_index : int
         Which input's column to plot.
     title : str, optional
-        Axes title.
+        Title (of the figure when there are several axes).
     xscale : str
         ``"log"`` or ``"linear"`` frequency axis.
+    units : dict, optional
+        Unit of each output's response, ``{output name: "N/(N m)", ...}``: one
+        axes per distinct unit, in the order the units first appear, each
+        labelled with its unit (a magnitude axis carries one quantity).
+        Without it, one axes labelled "magnitude".
 
     Returns
     -------
     matplotlib.figure.Figure
         One line per output and FRD; an output keeps its colour across FRDs.
+
+    Raises
+    ------
+    ValueError
+        When ``units`` lacks an output, or ``ax`` has not one axes per unit.
     """
     if not isinstance(frds, (list, tuple)):
         frds = [frds]
-    fig, ax = figure_axes(ax, figsize=(7.0, 4.2))
+    outputs = list(dict.fromkeys(o for frd in frds for o in frd.output_labels))
+    if units is None:
+        groups = {None: outputs}
+    else:
+        missing = [o for o in outputs if o not in units]
+        if missing:
+            raise ValueError(f"plot_frf: parameter 'units' names no unit for output(s) {', '.join(missing)}")
+        groups = {}
+        for o in outputs:
+            groups.setdefault(units[o], []).append(o)
+    n = len(groups)
+    if ax is not None and n > 1 and (not hasattr(ax, "__len__") or len(ax) != n):
+        raise ValueError(f"plot_frf: the outputs have {n} units ({', '.join(groups)}); give one axes per unit")
+    fig, axes = figure_axes(ax, nrows=n, figsize=(7.0, 4.2 if n == 1 else 2.6 * n + 0.6), sharex=True)
+    axes = list(np.ravel(axes)) if hasattr(axes, "__len__") else [axes]
+    axis_of = {o: a for a, members in zip(axes, groups.values()) for o in members}
     labels = labels or [None] * len(frds)
     styles = styles or [dict(linestyle=ls) for ls in ("-", "--", ":", "-.")][: len(frds)]
     colors = {}
@@ -128,15 +154,20 @@ def plot_frf(frds, labels=None, db_ref=None, ax=None, styles=None, input_index=0
             kw = dict(sty)
             if out in colors:
                 kw["color"] = colors[out]
-            line = ax.plot(f, y, label=f"{out}" + (f" ({lab})" if lab else ""), **kw)[0]
+            line = axis_of[out].plot(f, y, label=f"{out}" + (f" ({lab})" if lab else ""), **kw)[0]
             colors[out] = line.get_color()
-    ax.set_xscale(xscale)
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("magnitude (dB)" if db_ref is not None else "magnitude")
-    if db_ref is None:
-        ax.set_yscale("log")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="x-small", ncol=2)
-    if title:
-        ax.set_title(title, fontsize=10)
+    for a, unit in zip(axes, groups):
+        a.set_xscale(xscale)
+        if db_ref is not None:
+            a.set_ylabel("magnitude (dB)" if unit is None else f"dB re {db_ref:g} {unit}")
+        else:
+            a.set_ylabel("magnitude" if unit is None else f"|H| ({unit})")
+            a.set_yscale("log")
+        a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize="x-small", ncol=2)
+    axes[-1].set_xlabel("frequency (Hz)")
+    if title and n == 1:
+        axes[0].set_title(title, fontsize=10)
+    elif title:
+        fig.suptitle(title, fontsize=10)
     return fig
