@@ -201,8 +201,21 @@ def connect_scheduler(address, timeout_s=CONNECT_TIMEOUT_S):
     return client
 
 
+def _is_terminal(stream):
+    """True when ``stream`` is a terminal (a file-like without ``isatty``, or a closed one, is not)."""
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError, OSError):
+        return False
+
+
 class TextProgress:
-    """A one-line text progress bar on a stream (stderr by default).
+    """Progress of a sweep on a stream (stderr by default): a bar on a terminal, a few plain lines elsewhere.
+
+    On a terminal the bar is redrawn in place (carriage returns).  A stream
+    that is not a terminal (a log file, a pipe, CI's captured output) gets no
+    carriage return: one plain line each time another tenth of the chunks is
+    done, and one at the end.
 
     Parameters
     ----------
@@ -218,32 +231,49 @@ class TextProgress:
         ``False`` writes nothing (the calls still count).
     """
 
+    #: Plain lines on a stream that is not a terminal: one per this fraction of the chunks.
+    LINE_EVERY = 0.1
+
     def __init__(self, total, label="sweep", stream=None, width=30, enabled=True):
         self.total = max(int(total), 1)
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
         self.width = width
         self.enabled = enabled
+        self.terminal = _is_terminal(self.stream)
         self.done = 0
+        self._lines = 0  # tenths reported as plain lines
         self.t0 = time.perf_counter()
         self._draw()
+
+    def _status(self):
+        frac = self.done / self.total
+        return frac, f"{self.done}/{self.total} chunks {100 * frac:5.1f}% {time.perf_counter() - self.t0:7.1f} s"
 
     def _draw(self, end=""):
         if not self.enabled:
             return
-        frac = self.done / self.total
-        bar = "#" * round(frac * self.width)
-        el = time.perf_counter() - self.t0
-        self.stream.write(f"\r{self.label}: [{bar:<{self.width}}] {self.done}/{self.total} chunks "
-                          f"{100 * frac:5.1f}% {el:7.1f} s{end}")
+        frac, status = self._status()
+        if self.terminal:
+            bar = "#" * round(frac * self.width)
+            self.stream.write(f"\r{self.label}: [{bar:<{self.width}}] {status}{end}")
+        else:
+            tenths = int(frac / self.LINE_EVERY + 1e-9)
+            if not (end or tenths > self._lines) or self.done == 0:
+                return
+            self._lines = tenths
+            self.stream.write(f"{self.label}: {' '.join(status.split())}\n")
         self.stream.flush()
 
     def update(self, k=1):
+        """Count ``k`` more chunks done and show the progress."""
         self.done += k
         self._draw()
 
     def close(self):
-        self._draw(end="\n")
+        """End the bar (a newline on a terminal; the last plain line elsewhere)."""
+        if self.terminal or self.done < self.total:  # else the last update wrote the 100 % line
+            self._draw(end="\n")
 
 
 def _local_client(n_workers, processes):
