@@ -275,6 +275,11 @@ PLAUSIBLE_RANGES = {
         "N/m", 0.0, 1e12, None, 1e9,
         "elastomeric and hydraulic mounts have rates of 1e4 to 1e7 N/m, stiff bushings up to 1e9 N/m; "
         "1e12 N/m is a steel block, beyond which the rigid-body model itself is wrong"),
+    "measured_stiffness": PlausibleRange(
+        "N/m", 1.0, 1e12, None, 1e9,
+        "measured dynamic stiffness |K| of mounts is 1e3 to 1e7 N/m (1 to 1e4 N/mm), of stiff bushings up to "
+        "1e9 N/m; below 1 N/m (0.001 N/mm) nothing carries a powertrain and the number is a unit or export slip "
+        "(the fit's relative weights 1/|K| overflow near 1e-300 N/m); 1e12 N/m is a steel block"),
     "element_damping": PlausibleRange(
         "N s/m", 0.0, 1e9, None, 1e6,
         "mount damping is 1e1 to 1e4 N s/m (loss factors of 0.05 to 1 at 1 to 100 Hz); 1e9 N s/m would lock "

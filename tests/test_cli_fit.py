@@ -8,7 +8,7 @@ import pytest
 from activemount import read_stiffness_data
 from activemount.mounts import estimate_quasilinear
 
-from helpers import run_cli
+from helpers import assert_one_line_error, run_cli
 
 DATA_FILE = Path(__file__).resolve().parents[1] / "data" / "mount_D_like_stiffness.csv"
 
@@ -81,3 +81,61 @@ def test_rational_option_fits_one_amplitude(capsys):
     assert d["passivity"]["passive"] is True and d["order"] >= 1 and d["rms_error"] < 0.03
     rc, _, err = run_cli(capsys, "fit", str(REPO / "data" / "mount_D_like_stiffness.csv"), "--rational", "0.7")
     assert rc == 2 and "no points at amplitude 0.7 mm" in err and err.count("\n") == 1
+
+
+def _with_stiffness(text, value=None, scale=None, line=5):
+    """The data file with the stiffness of one line (1-based, as an editor counts) replaced, or every one scaled."""
+    lines = text.splitlines()
+    for i, ln in enumerate(lines):
+        if ln[:1].isdigit() and (scale is not None or i + 1 == line):
+            cells = ln.split(",")
+            cells[2] = repr(float(cells[2]) * scale) if scale is not None else value
+            lines[i] = ",".join(cells)
+    return "\n".join(lines) + "\n"
+
+
+STIFFNESS_RULE = r"violates the rule: must lie within \[0\.001, 1e\+09\] N/mm \(measured dynamic stiffness"
+
+
+@pytest.mark.parametrize("edit, match", [
+    # 1e-300 N/mm made the fit's relative weights 1/|K| overflow: "array must not contain infs or NaNs"
+    (lambda t: _with_stiffness(t, "1e-300"), r"line 5, column 'stiffness_n_per_mm': 1e-300 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, scale=1e-300),
+     r"line 4, column 'stiffness_n_per_mm': 3\.27242e-298 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, "5e-324"), r"line 5, column 'stiffness_n_per_mm': 4\.94066e-324 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, "2.5e-308"), r"line 5, column 'stiffness_n_per_mm': 2\.5e-308 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, "1e-30"), r"line 5, column 'stiffness_n_per_mm': 1e-30 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, "1e300"), r"line 5, column 'stiffness_n_per_mm': 1e\+300 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, scale=1e300),
+     r"line 4, column 'stiffness_n_per_mm': 3\.27242e\+302 " + STIFFNESS_RULE),
+    (lambda t: _with_stiffness(t, "0"), r"line 5, column 'stiffness_n_per_mm': 0 violates the rule: must be positive"),
+    (lambda t: _with_stiffness(t, "-300"), r"line 5, column 'stiffness_n_per_mm': -300 violates .*must be positive"),
+    (lambda t: _with_stiffness(t, "1e999"), r"line 5, column 'stiffness_n_per_mm': '1e999' is not a finite number"),
+    (lambda t: t.replace("\n1.830508475,0.1,", "\n1e300,0.1,", 1),
+     r"line 5, column 'frequency_hz': 1e\+300 violates the rule: must be at most 1e\+09 Hz"),
+    (lambda t: t.replace("\n1.830508475,0.1,", "\n1.830508475,1e300,", 1),
+     r"line 5, column 'amplitude_mm': 1e\+300 violates the rule: must be at most 100 mm"),
+], ids=["one-1e-300", "all-times-1e-300", "subnormal", "smallest-normal", "1e-30", "1e300", "all-times-1e300",
+        "zero", "negative", "overflow", "frequency-1e300", "amplitude-1e300"])
+@pytest.mark.parametrize("mode", [[], ["--rational", "0.1"]], ids=["quasi-linear", "rational"])
+def test_implausible_stiffness_is_one_line_naming_file_line_column_and_rule(tmp_path, capsys, edit, match, mode):
+    p = tmp_path / "scaled.csv"
+    p.write_text(edit(DATA_FILE.read_text()))
+    rc, out, err = run_cli(capsys, "fit", str(p), *mode)
+    line = assert_one_line_error(rc, out, err, match)
+    assert str(p) in line and out == ""
+
+
+def test_soft_but_plausible_stiffness_is_fitted_like_the_original_scaled(tmp_path, capsys):
+    # A soft mount (the data times 1e-4: 0.03 N/mm, 30 N/m, inside the range) is fitted, not refused, and the
+    # fit is the original's with every analogous parameter (rates, dampings, the track's mass) scaled alike:
+    # the residuals are relative to |K| and the starting point scales with |K|, so the optimiser takes the same
+    # steps and only round-off differs: measured 9e-16 (k_2, poorly identified, 2.3e-14), bound 1e-12.
+    p = tmp_path / "soft.csv"
+    p.write_text(_with_stiffness(DATA_FILE.read_text(), scale=1e-4))
+    rc, out, err = run_cli(capsys, "fit", str(p), "--json")
+    assert rc == 0 and err == "", err
+    soft = json.loads(out)["parameters"]
+    ref = estimate_quasilinear(read_stiffness_data(DATA_FILE)).parameters
+    for name in ("k_r", "b_r", "k_1", "k_2", "m_i", "b_i"):
+        np.testing.assert_allclose(soft[name], 1e-4 * np.asarray(ref[name]), rtol=1e-12, err_msg=name)

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..mounts.stiffness_data import MIN_POINTS_PER_AMPLITUDE, StiffnessData
-from ..validation import check
+from ..validation import PLAUSIBLE_RANGES, check
 from .files import MAX_CSV_ROWS, as_path, read_csv
 
 __all__ = ["COLUMNS", "read_stiffness_data", "write_stiffness_data"]
@@ -53,7 +53,9 @@ def read_stiffness_data(path, min_points=MIN_POINTS_PER_AMPLITUDE, max_rows=MAX_
     DataFileError
         Naming the file, the line and the column: missing or unknown column,
         a cell that is not a finite number, a negative frequency, a
-        non-positive amplitude or stiffness, a loss angle outside
+        non-positive amplitude or stiffness, a stiffness outside the plausible
+        range (``measured_stiffness`` of
+        :data:`activemount.validation.PLAUSIBLE_RANGES`), a loss angle outside
         (-180, 180] degrees, a frequency repeated at one amplitude, an
         amplitude with fewer than ``min_points`` frequencies.
     """
@@ -62,8 +64,16 @@ def read_stiffness_data(path, min_points=MIN_POINTS_PER_AMPLITUDE, max_rows=MAX_
     table = read_csv(path, COLUMNS, max_rows=max_rows, what="stiffness data file")
     f, X = table["frequency_hz"], table["amplitude_mm"]
     table.check("frequency_hz", f >= 0, "must be non-negative")
+    fr, xr = PLAUSIBLE_RANGES["frequency"], PLAUSIBLE_RANGES["displacement"]
+    table.check("frequency_hz", f <= fr.upper, f"must be at most {fr.upper:g} Hz ({fr.reason})")
     table.check("amplitude_mm", X > 0, "must be positive")
-    table.check("stiffness_n_per_mm", table["stiffness_n_per_mm"] > 0, "must be positive")
+    table.check("amplitude_mm", X <= xr.upper * 1e3, f"must be at most {xr.upper * 1e3:g} mm ({xr.reason})")
+    k = table["stiffness_n_per_mm"]
+    table.check("stiffness_n_per_mm", k > 0, "must be positive")
+    # In the file's unit (N/mm), at the row: the range StiffnessData checks again in N/m without a line.
+    rng = PLAUSIBLE_RANGES["measured_stiffness"]
+    table.check("stiffness_n_per_mm", (k >= rng.lower * 1e-3) & (k <= rng.upper * 1e-3),
+                f"must lie within [{rng.lower * 1e-3:g}, {rng.upper * 1e-3:g}] N/mm ({rng.reason})")
     phi = table["loss_angle_deg"]
     table.check("loss_angle_deg", (phi > -180.0) & (phi <= 180.0), "must lie in (-180, 180] degrees")
     seen = {}

@@ -53,7 +53,7 @@ class StiffnessData:
         if K.shape != (n,):
             check("stiffness", np.abs(K), shape=(n,), where=where)
         check("stiffness", np.abs(K), positive=True, where=where)
-        check_plausible("|stiffness|", np.abs(K), "element_rate", where=where)
+        check_plausible("|stiffness|", np.abs(K), "measured_stiffness", where=where)
         order = np.lexsort((f, X))
         f, X, K = f[order], X[order], K[order]
         for a in np.unique(X):
