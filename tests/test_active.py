@@ -25,6 +25,9 @@ from helpers import RTOL_EXACT, assert_rel_close
 F_BAND = np.geomspace(0.1, 500.0, 300)
 FIRST_ORDER = Actuator(f_a_hz=120.0)
 SECOND_ORDER = Actuator(f_a_hz=80.0, zeta=0.4, stroke_limit_m=0.5e-3)
+#: One closed form evaluated two algebraically equal ways in float64 on well-conditioned data: round-off
+#: ~10-100 eps (2.2e-16); 1e-12 leaves a margin of 1e1-1e2 for another BLAS or numpy.
+RTOL_FORM = 1e-12
 
 MOUNTS = {
     "hydraulic": ACTIVE_MOUNT_D,
@@ -84,6 +87,7 @@ def hautus_minimal(sys):
     n = A.shape[0]
     for lam in np.linalg.eigvals(A):
         M = A - lam * np.eye(n)
+        # Numerical rank: eigvals and the SVD are accurate to ~eps |M|; 1e-9 |M| is far above that, below a real rank.
         if np.linalg.matrix_rank(np.hstack([M, B]), tol=1e-9 * np.linalg.norm(np.hstack([M, B]))) < n:
             return False
         if np.linalg.matrix_rank(np.vstack([M, C]), tol=1e-9 * np.linalg.norm(np.vstack([M, C]))) < n:
@@ -126,6 +130,7 @@ def test_statespace_matches_cross_point_forms(name):
     KTP, KTU = ss_cross_point(m.statespace(), F_BAND)
     assert_rel_close(KTP, m.K_TP(F_BAND), RTOL_EXACT, f"{name}: K_TP state space")
     assert_rel_close(KTU, m.K_TU(F_BAND), RTOL_EXACT, f"{name}: K_TU state space")
+    # The same product K_TA * transfer computed in the element: equal to a few ulp.
     assert_rel_close(m.K_TU(F_BAND), m.K_TA(F_BAND) * m.actuator.transfer(F_BAND), 1e-14, f"{name}: K_TU")
 
 
@@ -155,9 +160,9 @@ def test_hydraulic_internal_outputs_conserve_volume():
     i1, i2, ia = (sys.output_labels.index(n) for n in ("p_1", "p_2", "x_A"))
     vol_x = m.C_1 * (H[i1, 0] + 1j * w * H[i1, 1]) + m.C_2 * (H[i2, 0] + 1j * w * H[i2, 1])
     vol_u = m.C_1 * H[i1, 2] + m.C_2 * H[i2, 2]
-    assert_rel_close(vol_x, np.full(w.shape, m.A_r), 1e-9, "volume per unit deflection")
-    assert_rel_close(vol_u, m.A_A * H[ia, 2], 1e-9, "volume per unit command")
-    assert_rel_close(H[ia, 2], SECOND_ORDER.transfer(F_BAND), 1e-9, "x_A output")
+    assert_rel_close(vol_x, np.full(w.shape, m.A_r), RTOL_EXACT, "volume per unit deflection")
+    assert_rel_close(vol_u, m.A_A * H[ia, 2], RTOL_EXACT, "volume per unit command")
+    assert_rel_close(H[ia, 2], SECOND_ORDER.transfer(F_BAND), RTOL_EXACT, "x_A output")
 
 
 def test_zero_area_is_exactly_the_passive_mount():
@@ -179,6 +184,7 @@ def test_zero_command_response_is_the_passive_mount():
     xd = np.gradient(x, t)
     act = control.forced_response(ACTIVE_MOUNT_D.statespace(), t, np.vstack([x, xd, 0 * t])).outputs
     pas = control.forced_response(MOUNT_D.statespace(), t, np.vstack([x, xd])).outputs
+    # Same A in both: the 2001-step recursion's round-off grows at most ~N eps = 4e-13 of the peak.
     assert np.max(np.abs(act - pas)) <= 1e-12 * np.max(np.abs(pas))
 
 
@@ -187,7 +193,7 @@ def test_element_interface():
         assert m.is_active is True
         assert np.array_equal(m.dynamic_stiffness(F_BAND), m.K_TP(F_BAND))
         k, c = m.rates(F_BAND)
-        assert_rel_close(k + 2j * np.pi * F_BAND * c, m.K_TP(F_BAND), 1e-12, "rates")
+        assert_rel_close(k + 2j * np.pi * F_BAND * c, m.K_TP(F_BAND), RTOL_FORM, "rates")
         assert np.ndim(m.K_TA(3.0)) == 0 and m.K_TA([3.0]).shape == (1,)
     assert VoigtElement(k=1.0).is_active is False and MOUNT_D.is_active is False
     # zero-frequency damping of the actuator-held mount: the passive mount's
@@ -213,8 +219,9 @@ def test_piezo_static_values_hand_derived():
     a = k_e + 1e5
     KTP0 = 1.5e5 + 5e4 + k_fL * a / (a + k_fs)
     KTA0 = k_sL * k_e / (a + k_fs)
-    assert PIEZO_MOUNT_FORCE_LEVER.static_stiffness == pytest.approx(KTP0, rel=1e-12)
-    assert PIEZO_MOUNT_FORCE_LEVER.static_active_stiffness == pytest.approx(KTA0, rel=1e-12)
+    assert PIEZO_MOUNT_FORCE_LEVER.static_stiffness == pytest.approx(KTP0, rel=RTOL_FORM)
+    assert PIEZO_MOUNT_FORCE_LEVER.static_active_stiffness == pytest.approx(KTA0, rel=RTOL_FORM)
+    # Round values: KTP0 neglects k_fL k_fs / a (4e-6 relative), KTA0 neglects (k_s + k_fs) / a (1.2e-3).
     assert KTP0 == pytest.approx(3.0e5, rel=1e-3) and KTA0 == pytest.approx(1.0e4, rel=2e-3)
     # high frequency: the seal damper locks the small piston
     f = 1e7
@@ -229,6 +236,7 @@ def test_piezo_rigid_fluid_and_holder_give_the_lever_ratio():
                                         b_r=1e-3)
     ratio = -m.K_TA(F_BAND) / m.K_TP(F_BAND)
     assert_rel_close(ratio, np.full(F_BAND.shape, -m.A_s / m.A_L), 1e-6, "lever ratio")
+    # Rigid limit: the soft rubbers (1e-3 N/m) against k_e ~ 1e8 N/m leave ~1e-11; the fluid compliance ~1e-7.
     assert m.free_stroke_ratio == pytest.approx(-0.1, rel=1e-6)
     # and in the rigid limit the stack stiffness reaches the top through the lever squared
     assert m.static_stiffness == pytest.approx((3e-3 / 3e-4) ** 2 * 1e8, rel=1e-6)
@@ -244,6 +252,7 @@ def test_piezo_passivity_and_static_actuation_bound(k_p, k_h, A_s, k_s, b_s, C, 
     m = PiezoActiveMount(k_p=k_p, k_h=k_h, A_s=A_s, k_s=k_s, b_s=b_s, C=C, A_L=A_L, k_L=k_L, b_L=b_L,
                          k_r=k_r, b_r=b_r)
     K = m.K_TP(np.geomspace(0.1, 1e5, 60))
+    # Im K >= 0 up to the round-off of its terms, ~10 eps of |K|.
     assert np.all(K.imag >= -1e-12 * np.abs(K))
     # K_TA(0) <= (A_s / A_L) (fluid part of K_TP(0)): k_e / (k_e + k_s) <= 1
     fluid = m.replace(k_r=0.0, k_L=0.0).static_stiffness  # not a difference: k_r may dwarf it
@@ -255,6 +264,7 @@ def test_piezo_passivity_and_static_actuation_bound(k_p, k_h, A_s, k_s, b_s, C, 
 def test_hydraulic_passivity(A_A, R_i, b_r):
     m = ACTIVE_MOUNT_D.replace(A_A=A_A, R_i=R_i, b_r=b_r)
     K = m.K_TP(np.geomspace(0.1, 1e4, 60))
+    # Im K >= 0 up to the round-off of its terms, ~10 eps of |K|.
     assert np.all(K.imag >= -1e-12 * np.abs(K))
 
 
@@ -262,17 +272,17 @@ def test_hydraulic_passivity(A_A, R_i, b_r):
 def test_actuator_models():
     f = FIRST_ORDER.f_a_hz
     H1 = complex(FIRST_ORDER.transfer(f))
-    assert abs(H1) == pytest.approx(1 / np.sqrt(2), rel=1e-12)
-    assert np.degrees(np.angle(H1)) == pytest.approx(-45.0, rel=1e-12)
+    assert abs(H1) == pytest.approx(1 / np.sqrt(2), rel=RTOL_FORM)
+    assert np.degrees(np.angle(H1)) == pytest.approx(-45.0, rel=RTOL_FORM)
     H2 = complex(SECOND_ORDER.transfer(SECOND_ORDER.f_a_hz))
-    assert abs(H2) == pytest.approx(1 / (2 * 0.4), rel=1e-12)
-    assert np.degrees(np.angle(H2)) == pytest.approx(-90.0, rel=1e-12)
+    assert abs(H2) == pytest.approx(1 / (2 * 0.4), rel=RTOL_FORM)
+    assert np.degrees(np.angle(H2)) == pytest.approx(-90.0, rel=RTOL_FORM)
     for a in (Actuator(), FIRST_ORDER, SECOND_ORDER):
         assert complex(a.transfer(0.0)) == 1.0
         sys = a.statespace()
         assert sys.nstates == a.order
         H = np.asarray(sys(2j * np.pi * F_BAND, squeeze=False))[0, 0]
-        assert_rel_close(H, a.transfer(F_BAND), 1e-12, f"actuator order {a.order}")
+        assert_rel_close(H, a.transfer(F_BAND), RTOL_FORM, f"actuator order {a.order}")
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -379,10 +389,12 @@ def test_chamber_pressure_and_stroke_monitors_closed_form(actuator):
     act = np.ones_like(s) if actuator is None else actuator.transfer(F_BAND)
     per_x, per_u = m.monitor_frf(F_BAND)
     assert [n for n, _, _ in m.monitor_signals] == ["x_A", "p_1"]
+    # State-space solve of the fluid block vs closed form: ~eps x cond(sI - A) (C_2 / C_1 ~ 100), well below 1e-10.
     assert_rel_close(per_x[1], m.A_r * G, 1e-10, "p_1 per deflection")
     assert_rel_close(per_u[1], m.A_A * G * act, 1e-10, "p_1 per command")
+    # x_A does not depend on the deflection: a structural zero of the block (exactly 0).
     np.testing.assert_allclose(per_x[0], 0.0, atol=1e-12)
-    assert_rel_close(per_u[0], act, 1e-12, "x_A per command")
+    assert_rel_close(per_u[0], act, RTOL_FORM, "x_A per command")
 
 
 def test_system_monitors_agree_by_both_methods_and_with_the_element():
@@ -397,6 +409,7 @@ def test_system_monitors_agree_by_both_methods_and_with_the_element():
     ss = np.asarray(system.frf(f, outputs=outs, method="statespace").frdata)
     di = np.asarray(system.frf(f, outputs=outs, method="direct").frdata)
     from helpers import frf_rel_err
+    # Direct inversion vs state space: eps x cond(A) (~3e5 for this plant) ~ 1e-10; 1e-8 leaves margin.
     assert frf_rel_err(di, ss) < 1e-8
     # the plant's pressure is the element's: G (A_r d + A_A u) for both inputs (T, engine_u)
     per_x, per_u = system.elements[system.element_names.index("engine_r")].monitor_frf(f)
@@ -413,8 +426,9 @@ def test_piezo_default_layout_magnifies_the_stack_stroke():
     a = k_e + 1e5
     KTP0 = 1.5e5 + 5e4 + k_fL * a / (a + k_fs)
     KTA0 = k_sL * k_e / (a + k_fs)
-    assert m.static_stiffness == pytest.approx(KTP0, rel=1e-12) and KTP0 == pytest.approx(3.0e5, rel=1e-3)
-    assert m.static_active_stiffness == pytest.approx(KTA0, rel=1e-12)
+    # C = 7.92e-13 is rounded to 3 digits so that KTP0 = 3e5: within 1e-3.
+    assert m.static_stiffness == pytest.approx(KTP0, rel=RTOL_FORM) and KTP0 == pytest.approx(3.0e5, rel=1e-3)
+    assert m.static_active_stiffness == pytest.approx(KTA0, rel=RTOL_FORM)
     # cancelling 0.1 mm of deflection needs less free stroke than a stack gives (0.05-0.1 mm) ...
     assert m.stroke_to_cancel(1e-4) == pytest.approx(1e-4 * KTP0 / KTA0, rel=1e-9)
     assert m.stroke_to_cancel(1e-4) < 0.05e-3

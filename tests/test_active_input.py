@@ -78,6 +78,7 @@ def test_weighted_single_output_is_cancelled(active_system):
 
 def test_device_limits_hold_by_default_and_say_which_binds(active_system):
     res = optimal_sinusoidal_input(active_system, np.linspace(5, 50, 181), torque_nm=100.0)
+    # project_onto_discs accepts a point within its own feasibility tolerance, rtol 1e-9 of the radius.
     assert np.all(res.X_A <= 1e-3 * (1 + 1e-9))
     assert res.check.ok.all() and res.feasible.all()
     assert set(res.active_limit[0]) <= {"", "stroke", "pressure", "force", "stroke+pressure"}
@@ -94,6 +95,7 @@ def test_stroke_limit_active_and_respected(active_system):
     free = optimal_sinusoidal_input(active_system, F, limits=None)
     limit = 0.5 * np.median(free.X_A)
     res = optimal_sinusoidal_input(active_system, F, stroke_limit_m=limit, limits=None)
+    # Radial projection onto the stroke circle: on it to round-off (~10 eps).
     assert np.all(res.X_A <= limit * (1 + 1e-12))
     hit = free.X_A[0] > limit
     assert hit.any() and np.array_equal(res.stroke_limited[0], hit)
@@ -104,6 +106,7 @@ def test_stroke_limit_active_and_respected(active_system):
     phases = np.linspace(-np.pi, np.pi, 3601)
     trial = sinusoidal_response(active_system, [F[k]] * phases.size, limit, phases[None, :])
     assert res.cost_active[k] <= trial.cost_active.min() * (1 + 1e-6)
+    # u = 0 is feasible, so the optimum is not worse than passive, up to round-off.
     assert np.all(res.cost_active <= res.cost_passive * (1 + 1e-12))
 
 
@@ -166,8 +169,10 @@ def test_static_pressure_and_limits_closed_form(active_system):
     assert lim.static_pressure_pa == pytest.approx(e.A_r * x_s / (e.C_1 + e.C_2), rel=1e-9)
     assert lim.static_force_n == pytest.approx(e.A_A * lim.static_pressure_pa, rel=1e-9)
     assert lim.pressure_amplitude_limit_pa == pytest.approx(P_ATM + lim.static_pressure_pa - P_VAPOUR_PA)
+    # Exact parameter values, not tolerances.
     assert (lim.stroke_m, lim.peak_force_n, lim.min_pressure_pa) == (1e-3, 200.0, P_VAPOUR_PA)
     over = actuator_limits(active_system, {"stroke_m": 2e-3, "engine_u": {"peak_force_n": None}})[0]
+    # Exact parameter values, not tolerances.
     assert (over.stroke_m, over.peak_force_n) == (2e-3, None)
     none = actuator_limits(active_system, None)[0]
     assert (none.stroke_m, none.peak_force_n, none.min_pressure_pa) == (None, None, None)
@@ -216,8 +221,12 @@ def test_disc_projection_against_cvxpy(seed):
     v = cp.Variable(2)
     cons = [cp.norm(v - np.array([c.real, c.imag])) <= r for c, r in zip(centers, radii)]
     cp.Problem(cp.Minimize(cp.sum_squares(v - np.array([p.real, p.imag]))), cons).solve()
-    assert ok and abs(z - complex(*v.value)) < 1e-5 * (1 + abs(p))
+    # Clarabel stops at a gap of 1e-8 of the objective (~|p|^2); the objective's Hessian is 2 I, so its minimiser is
+    # only accurate to the square root: 1e-4 (1 + |p|) (a weakly binding disc leaves nothing better).
+    assert ok and abs(z - complex(*v.value)) < 1e-4 * (1 + abs(p))
+    # project_onto_discs' own feasibility tolerance (rtol 1e-9 of each radius).
     assert np.all(np.abs(z - centers) <= radii * (1 + 1e-9))
+    # Binding discs hold to round-off; random discs are off by far more than 1e-6 of a radius.
     np.testing.assert_array_equal(active, np.abs(np.abs(z - centers) - radii) < 1e-6 * radii)
 
 
@@ -246,10 +255,12 @@ def test_two_actuators_cone_program_against_independent_optimiser(active_system)
     H = np.asarray(two.frf(f, outputs=FOUR, inputs=two.input_names, method="statespace").frdata)
     for k in range(len(f)):
         U = np.linalg.lstsq(H[:, 1:, k], -100.0 * H[:, 0, k], rcond=None)[0]
+        # Two lstsq of one 4x2 system: round-off x cond(H_u)^2 at worst; 1e-6 leaves room for near-parallel actuators.
         np.testing.assert_allclose(free.command[:, k], U, rtol=1e-6)
     cap = 0.5 * float(np.min(free.X_A))
     res = least_squares_bound(two, f, outputs=FOUR, limits={"stroke_m": cap, "cavitation": False,
                                                             "peak_force_n": None})
+    # The cone program's constraints hold to Clarabel's feasibility tolerance 1e-8 (scaled to 1): 1e-6 leaves margin.
     assert np.all(res.X_A <= cap * (1 + 1e-6)) and res.stroke_limited.any()
     for k in range(len(f)):
         def cost(z, k=k):
@@ -259,6 +270,7 @@ def test_two_actuators_cone_program_against_independent_optimiser(active_system)
         best = min(scipy.optimize.minimize(cost, x0, constraints=cons, method="SLSQP",
                                            options=dict(ftol=1e-14, maxiter=500)).fun
                    for x0 in np.random.default_rng(k).uniform(-0.7, 0.7, (8, 4)))
+        # Clarabel's relative gap 1e-8 and SLSQP's constraint violation (ftol 1e-14): well inside 1e-5.
         assert res.cost_active[k] <= best * (1 + 1e-5)
 
 
@@ -271,6 +283,7 @@ def test_zero_input_gives_passive_forces(active_system):
 def test_torque_scales_linearly(active_system):
     r1 = optimal_sinusoidal_input(active_system, F[:5], limits=None)
     r2 = optimal_sinusoidal_input(active_system, F[:5], torque_nm=50.0, limits=None)
+    # The same closed-form least squares at two torques: round-off, ~1e2 eps.
     np.testing.assert_allclose(r2.X_A, 50 * r1.X_A, rtol=1e-10)
     np.testing.assert_allclose(r2.phi_A, r1.phi_A, atol=1e-10)
 

@@ -72,10 +72,12 @@ def test_cavitation_volume_diverges_so_absolute_pressure_stays_positive():
 def test_volume_is_integral_of_compliance(p):
     quad, _ = scipy.integrate.quad(lambda q: TOP.compliance(q), 0.0, p, points=[TOP.p_lo, TOP.p_hi],
                                    epsabs=0, epsrel=1e-11, limit=200)
+    # quad to epsrel 1e-11 with the kinks as break points; 1e-8 leaves margin for its error estimate near vacuum.
     assert TOP.volume(p) == pytest.approx(quad, rel=1e-8)
 
 
 def test_stiffening_stage_is_continuous_and_reaches_c1s():
+    # The law at its own break points (smoothstep ends): the closed form's round-off, a few ulp.
     assert TOP.compliance(TOP.p_lo) == pytest.approx(TOP.C_10, rel=1e-12)
     assert TOP.compliance(TOP.p_hi) == pytest.approx(TOP.C_1s, rel=1e-12)
     assert TOP.compliance(1e6) == pytest.approx(TOP.C_1s, rel=1e-12)
@@ -95,6 +97,7 @@ def test_track_law_from_geometry():
     area = 1000.0 * 0.236 / 2.81e6
     assert t.R_turb == pytest.approx(1000.0 / (2 * area**2))
     q = np.array([-2e-4, 0.0, 1e-4])
+    # The same expression evaluated twice: a few ulp.
     np.testing.assert_allclose(t.pressure_drop(q), 3.45e7 * q + t.R_turb * np.abs(q) * q, rtol=1e-14)
     assert t.resistance(1e-4) > t.resistance(0.0) == 3.45e7
 
@@ -106,12 +109,14 @@ def test_static_load_gives_the_published_mean_displacement():
     assert x == pytest.approx(3.7e-3, rel=0.02)
     p = MOUNT_D_NONLINEAR.equilibrium_pressure(x)
     V1, V2 = MOUNT_D_NONLINEAR.volumes(p, p, x)
+    # brentq solves the balance to rtol 1e-14 in p: the volumes balance to round-off.
     assert V1 + V2 == pytest.approx(MOUNT_D_NONLINEAR.A_r * x, rel=1e-12)
 
 
 def test_linearized_parameters_are_mount_d():
     ql = FIXED.linearized().quasi_linear()
     for name in ("k_r", "b_r", "A_r", "C_1", "C_2", "I_i", "R_i"):
+        # Copies of the linear parameters (or one product of them): a few ulp.
         assert getattr(ql, name) == pytest.approx(getattr(MOUNT_D, name), rel=1e-14)
     qf = MOUNT_D_NONLINEAR.quasi_linear()
     assert qf.I_d == pytest.approx(MOUNT_D_FREE_PUBLISHED.I_d) and qf.R_d == pytest.approx(MOUNT_D_FREE_PUBLISHED.R_d)
@@ -125,12 +130,16 @@ def test_all_nonlinearities_off_equals_ltv_one_stage_and_statespace(nl, lin):
     exc = step_excitation(0.5, 2.0, 0.02)
     dt, t_end = 2e-5, 0.25
     r_ss = simulate(lin, exc, t_end, dt=dt)
+    # Integrator tolerances far below the comparison's: the reference's input interpolation dominates.
     r_nl = simulate(nl.linearized(), exc, t_end, dt=dt, rtol=1e-11, atol=1e-13)
     r_ltv = simulate(LTVHydraulicMount.single_stage(lin), exc, t_end, dt=dt)
+    # The linear and LTV solutions take the input linear between samples: the raised cosine's
+    # interpolation error is (pi dt / rise)^2 / 8 = 1.2e-6 of its peak; 10 times that for the response.
+    tol = 10 * (np.pi * dt / 0.02) ** 2 / 8
     for name in ("F_T", "p_1", "p_2", "q_i"):
         ref = r_ss.signal(name)
-        assert maxrel(r_nl.signal(name), ref) < 1e-6, name
-        assert maxrel(r_ltv.signal(name), ref) < 1e-6, name
+        assert maxrel(r_nl.signal(name), ref) < tol, name
+        assert maxrel(r_ltv.signal(name), ref) < tol, name
 
 
 # ------------------------------------------------------------------ harmonic limit
@@ -168,8 +177,8 @@ def test_small_amplitude_sinusoid_matches_dynamic_stiffness(f_hz, mean_mm):
                          ids=["unload", "hard-unload", "load"])
 def test_volume_conserved_and_absolute_pressure_positive(model, a, b, rise):
     # The ODE conserves V_1(p_1) + V_2 - A_r x exactly; what remains is the integrator's
-    # global error, which is its local tolerance accumulated over ~1e3 steps and amplified by
-    # the large compliance near vacuum (measured 3e2-3e3 rtol).  It must shrink with rtol.
+    # global error, which is its local tolerance accumulated over ~1e3 steps (~1e3 rtol) and amplified
+    # by the large compliance near vacuum: 1e4 rtol bounds it.  It must shrink with rtol.
     exc = step_excitation(a, b, rise)
     stroke = model.A_r * max(abs(a), abs(b)) * 1e-3
     errors = {}
@@ -180,6 +189,7 @@ def test_volume_conserved_and_absolute_pressure_positive(model, a, b, rise):
         errors[rtol] = np.max(np.abs(V1 + V2 - model.A_r * x)) / stroke
         assert errors[rtol] < 1e4 * rtol
         assert np.min(P_ATM + p1) > 0.0
+    # Global error proportional to rtol: 1000 times smaller rtol must give at least 100 times less.
     assert errors[1e-9] < errors[1e-6] / 100
     if b < a:  # unloading draws the upper chamber to (nearly) full vacuum
         assert np.min(P_ATM + p1) < 0.05 * P_ATM
@@ -199,6 +209,7 @@ def test_decoupler_closes_at_large_amplitude():
 def test_c2_of_xm_builds_up_mean_pressure_that_constant_c20_misses():
     prof = realistic_profile()
     varying = simulate(FIXED, prof, 10.0, rtol=1e-4)
+    # Integrator tolerance 1e-4: far below the 3 % the mean pressure is compared at.
     constant = simulate(FIXED.replace(bottom=ConstantCompliance(2.4e-9)), prof, 10.0, rtol=1e-4)
     late = varying.time > 5.0
     x_bar = np.mean(varying.signal("x")[late])
@@ -219,10 +230,13 @@ def test_iosystem_signals_and_same_rhs_as_simulate():
     t = np.linspace(0, 0.1, 401)
     U = np.vstack([exc.x(t), exc.x_dot(t)])
     z0 = FIXED.equilibrium_state(0.0) / FIXED.state_units()
+    # Both integrations at rtol 1e-9: their difference is the input interpolation bounded below.
     io = control.input_output_response(sys, t, U, z0, solve_ivp_method="LSODA",
                                        solve_ivp_kwargs=dict(rtol=1e-9, atol=1e-12, max_step=2.5e-4))
     r = simulate(FIXED, exc, 0.1, dt=2.5e-4, rtol=1e-9)
-    assert maxrel(np.asarray(io.outputs)[0], r.signal("F_T")) < 1e-4
+    # input_output_response takes the input linear between the samples; simulate evaluates it exactly:
+    # the raised cosine's interpolation error is (pi dt / rise)^2 / 8 = 1.9e-4 of its peak.
+    assert maxrel(np.asarray(io.outputs)[0], r.signal("F_T")) < 2 * (np.pi * 2.5e-4 / 0.02) ** 2 / 8
 
 
 # ------------------------------------------------------------------ analytic Jacobian
@@ -287,6 +301,7 @@ def test_jacobian_in_full_contact_has_the_contact_spring_and_mode():
     lam = np.linalg.eigvals(J)
     fast = lam[np.argmax(np.abs(lam))]
     zeta = (DEC.b_d + DEC.contact_damping) / (2 * np.sqrt(DEC.contact_stiffness * DEC.m_d))
+    # The fluid adds 4e-4 of k_c (see above), so the mode moves by ~2e-4 (the square root): 2e-3 leaves margin.
     assert abs(fast) / (2 * np.pi) == pytest.approx(DEC.contact_frequency_hz, rel=2e-3)
     assert -fast.real / abs(fast) == pytest.approx(zeta, rel=2e-3)
     # in the free gap the plate has no spring at all
@@ -304,6 +319,7 @@ def test_jacobian_of_linearized_model_has_the_linear_poles(nl, lin):
     lam = np.linalg.eigvals(L.jacobian(np.zeros(len(L.state_names)), 0.0, 0.0))
     zeros = [0.0] * (2 if nl.decoupler is not None else 1)
     ref = np.concatenate([np.linalg.eigvals(np.asarray(lin.statespace().A)), [-1 / nl.mean_time_constant_s], zeros])
+    # Eigenvalues of a non-normal J: error ~ eps |J| x eigenvector conditioning; zero ones need the atol.
     np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(ref), rtol=1e-9, atol=1e-9)
 
 
