@@ -12,6 +12,8 @@ from activemount.mounts import MOUNT_D, MOUNT_D_DECOUPLER_AREA, MOUNT_D_FREE, MO
 from helpers import RTOL_EXACT, assert_rel_close, ss_dynamic_stiffness
 
 F_BAND = np.geomspace(0.1, 1000.0, 400)
+#: One closed form evaluated two algebraically equal ways in float64: round-off ~10-100 eps (2.2e-16).
+RTOL_FORM = 1e-12
 
 
 def fluid_network_stiffness(m, f_hz):
@@ -50,7 +52,7 @@ def test_static_limit():
     assert MOUNT_D.static_stiffness == pytest.approx(expected, rel=1e-12)
     assert complex(MOUNT_D.dynamic_stiffness(0.0)) == pytest.approx(expected, rel=1e-12)
     assert complex(MOUNT_D_FREE.dynamic_stiffness(0.0)) == pytest.approx(expected, rel=1e-12)
-    assert MOUNT_D.rates(0.0)[0] == pytest.approx(expected, rel=1e-12)
+    assert MOUNT_D.rates(0.0)[0] == pytest.approx(expected, rel=RTOL_FORM)
 
 
 def test_zero_frequency_damping_rate_hand_derived():
@@ -66,7 +68,8 @@ def test_high_frequency_limit(mount_d):
     f = 1e5
     K = complex(mount_d.dynamic_stiffness(f)) - 1j * 2 * np.pi * f * mount_d.b_r
     blocked = 320e3 + 3.31e-3**2 / 2.5e-11
-    assert mount_d.high_frequency_stiffness == pytest.approx(blocked, rel=1e-12)
+    assert mount_d.high_frequency_stiffness == pytest.approx(blocked, rel=RTOL_FORM)
+    # At 1e5 Hz the decoupler's (f_d / f)^2 ~ 2e-5 and the track's ~1e-8 of residual flow remain.
     assert K.real == pytest.approx(blocked, rel=1e-3)
 
 
@@ -76,7 +79,8 @@ def test_track_resonance_mount_d():
     undamped = MOUNT_D.replace(R_i=0.0, b_r=0.0)
     poles = undamped.statespace().poles()
     assert np.allclose(poles.real, 0, atol=1e-9 * abs(poles).max())
-    assert abs(poles[0].imag) / (2 * np.pi) == pytest.approx(MOUNT_D.track_resonance_hz, rel=1e-12)
+    # Eigenvalue of the scaled 2x2 block vs its closed form: a few ulp.
+    assert abs(poles[0].imag) / (2 * np.pi) == pytest.approx(MOUNT_D.track_resonance_hz, rel=RTOL_FORM)
 
 
 def test_decoupler_resonance_is_a_pole_of_the_undamped_free_mount():
@@ -93,6 +97,7 @@ def test_decoupler_resonance_is_a_pole_of_the_undamped_free_mount():
 def test_notch_is_a_zero_of_the_undamped_model(mount_d):
     undamped = mount_d.replace(R_i=0.0, b_r=0.0, **({"R_d": 0.0} if mount_d.free_decoupler else {}))
     K = complex(undamped.dynamic_stiffness(mount_d.undamped_notch_frequency_hz))
+    # Round-off of the cancelling terms (~k_r), amplified near the track pole by 1/|1 - (f/f_t)^2|: far below 1e-8.
     assert abs(K) < 1e-8 * mount_d.k_r
 
 
@@ -101,6 +106,7 @@ def test_zero_damping_limit_is_lossless():
     f = np.linspace(0.5, 200, 300)
     f = f[np.abs(f - undamped.track_resonance_hz) > 0.5]
     K = undamped.dynamic_stiffness(f)
+    # Lossless: Im K is round-off of terms at most ~20 |K| (0.5 Hz from the pole): far below 1e-9.
     assert np.max(np.abs(K.imag)) < 1e-9 * np.max(np.abs(K))
 
 
@@ -108,6 +114,7 @@ def test_peak_loss_angle_matches_dense_grid():
     phi, f_phi = MOUNT_D.peak_loss_angle()
     f = np.linspace(10, 25, 150001)
     dense = MOUNT_D.loss_angle_deg(f)
+    # Grid h = 1e-4 Hz: its maximum is within phi''(h/2)^2/2 = 7e-9 deg and h/2 = 5e-5 Hz of the true peak.
     assert phi == pytest.approx(dense.max(), abs=1e-6)
     assert f_phi == pytest.approx(f[np.argmax(dense)], abs=2e-4)
     assert phi > 90  # the sharp linear resonance of docs/theory.md#mount-d (3.3)
@@ -136,6 +143,7 @@ def _hautus_rank_deficit(A, B, C):
     for lam in np.linalg.eigvals(A):
         M = np.hstack([A - lam * np.eye(n), B])
         N = np.vstack([A - lam * np.eye(n), C])
+        # Numerical rank: eigvals and the SVD are accurate to ~eps |M|; 1e-9 |M| is far above that, below a real rank.
         if np.linalg.matrix_rank(M, tol=1e-9 * np.linalg.norm(M)) < n or \
            np.linalg.matrix_rank(N, tol=1e-9 * np.linalg.norm(N)) < n:
             bad.append(lam)
@@ -145,6 +153,7 @@ def _hautus_rank_deficit(A, B, C):
 def test_statespace_minimal(mount_d):
     ss = mount_d.statespace()
     assert ss.input_labels == ["x", "x_dot"] and ss.output_labels == ["F_T"]
+    # A pole at 0 would come out at ~eps |A| (~1e-12); the slowest real pole is above 1 rad/s.
     assert np.all(np.abs(ss.poles()) > 1e-6), "pole at s = 0 (uncontrollable volume integrator)"
     assert not _hautus_rank_deficit(ss.A, ss.B, ss.C)
     assert control.minreal(ss, verbose=False).nstates == ss.nstates
@@ -175,6 +184,7 @@ def test_passivity_random_parameters(k_r, b_r, A_r, C_1, C_2, I_i, R_i, free, I_
     kw = dict(I_d=I_d, R_d=R_d) if free else {}
     m = HydraulicMount(k_r=k_r, b_r=b_r, A_r=A_r, C_1=C_1, C_2=C_2, I_i=I_i, R_i=R_i, **kw)
     K = m.dynamic_stiffness(np.geomspace(0.01, 2000, 300))
+    # Im K >= 0 up to the round-off of its terms, ~10 eps of |K|.
     assert np.all(K.imag >= -1e-12 * np.abs(K))
 
 
@@ -221,9 +231,10 @@ def _dense_minima(mount):
 def test_notch_and_minima_are_what_the_magnitude_shows(mount):
     f_min, m_min = _dense_minima(mount)
     found = mount.stiffness_minima()
+    # F_DENSE steps by 5e-4 (relative): its minima are within 2.5e-4 of the refined ones.
     np.testing.assert_allclose([f for f, _ in found], f_min, rtol=1e-3)
     below = f_min[m_min < mount.static_stiffness]
-    if below.size:
+    if below.size:  # the notch on the same grid: within its half step, 2.5e-4
         assert mount.notch_frequency_hz == pytest.approx(below[np.argmin(m_min[m_min < mount.static_stiffness])],
                                                          rel=1e-3)
     else:
