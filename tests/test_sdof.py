@@ -10,6 +10,8 @@ from helpers import RTOL_EXACT, assert_rel_close
 F_BAND = np.geomspace(0.1, 500.0, 200)
 M = 35.0  # kg, a quarter of a 140 kg powertrain on one mount
 ACTUATOR = Actuator(f_a_hz=80.0, zeta=0.4)
+#: One closed form evaluated two algebraically equal ways in float64: round-off ~10-100 eps (2.2e-16).
+RTOL_FORM = 1e-12
 
 SYSTEMS = {
     "hydraulic": ActiveSDOF(m=M, mount=ACTIVE_MOUNT_D),
@@ -81,6 +83,7 @@ def test_optimum_cancels_force_and_matches_closed_form(name, excitation):
     assert opt.excitation == ("F" if excitation == "force" else "x_b")
     assert opt.excitation_unit == ("N" if excitation == "force" else "m")
     FT, FT0 = opt.forces_active[0], opt.forces_passive[0]
+    # Cancellation of two terms of size |F_T0| in float64: ~10 eps of |F_T0|.
     assert np.all(np.abs(FT) <= 1e-9 * np.abs(FT0))
     # Closed form: force excitation, the mass moves freely, X = F0 / (m s^2), and
     # X_A = -K_TP X / K_TA; base excitation, the mass stands still, X_A = K_TP X_b / K_TA.
@@ -88,19 +91,22 @@ def test_optimum_cancels_force_and_matches_closed_form(name, excitation):
     KTP, KTA = sdof.mount.K_TP(f), sdof.mount.K_TA(f)
     z = KTP * amp / (sdof.m * w**2 * KTA) if excitation == "force" else KTP * amp / KTA
     assert_rel_close(opt.X_A[0], np.abs(z), 1e-12, "X_A")
+    # Phases in rad: round-off of angle(), ~eps pi.
     assert np.allclose(np.angle(np.exp(1j * (opt.phi_A[0] - np.angle(z)))), 0.0, atol=1e-12)
     # Applying it to the interconnected plant (command U with its phase) gives F_T ~ 0
     He, Hu = plant_frf(sdof.plant(excitation), f, excitation)
     U = opt.command[0]
     assert np.all(np.abs(He[2] * amp + Hu[2] * U) <= 1e-7 * np.abs(He[2] * amp))
     x_free, scale = (amp / (-sdof.m * w**2), amp / (sdof.m * w**2)) if excitation == "force" else (0 * w, amp)
+    # State-space FRF of the plant vs closed form: eps x cond(sI - A) x the band's dynamic range, far below 1e-7.
     assert np.all(np.abs(He[0] * amp + Hu[0] * U - x_free) <= 1e-7 * scale)
-    assert_rel_close(U, opt.x_A[0] / sdof.mount.actuator.transfer(f), 1e-12, "command")
+    assert_rel_close(U, opt.x_A[0] / sdof.mount.actuator.transfer(f), RTOL_FORM, "command")
     # the fluid pressure of the check is the interconnected plant's p (internal outputs)
     P = sdof.plant(excitation, internal=True)
     sig = sdof.mount.pressure_signal
     Hei, Hui = plant_frf(P, f, excitation)
     k = P.output_labels.index(sig)
+    # The same state-space FRF as above: far below 1e-7.
     assert_rel_close(opt.check.pressure_pa[0], np.abs(Hei[k] * amp + Hui[k] * U), 1e-7, "pressure")
 
 
@@ -112,8 +118,9 @@ def test_stroke_limit_active_respected_and_optimal():
     opt = sdof.optimal_sinusoidal_input(f, amplitude=200.0, stroke_limit_m=limit, limits=None)
     lim = opt.limited[0]
     assert lim.any() and not lim.all() and np.array_equal(lim, opt.stroke_limited[0])
-    assert np.all(opt.X_A <= limit * (1 + 1e-12))
-    assert np.allclose(opt.X_A[0, lim], limit, rtol=1e-12)
+    # Radial projection onto the stroke circle: on it, and the optimum below any grid point, to round-off.
+    assert np.all(opt.X_A <= limit * (1 + RTOL_FORM))
+    assert np.allclose(opt.X_A[0, lim], limit, rtol=RTOL_FORM)
     assert np.allclose(opt.phi_A, free.phi_A, atol=1e-12)                    # phase kept
     FT, FT0 = opt.forces_active[0], opt.forces_passive[0]
     assert_rel_close(np.abs(FT[lim]), np.abs(FT0[lim]) * (1 - limit / free.X_A[0, lim]), 1e-9,
@@ -125,7 +132,7 @@ def test_stroke_limit_active_respected_and_optimal():
     H = sdof.frf(f).frdata
     for i in np.flatnonzero(lim):
         grid = np.abs(H[2, 0, i] * 200.0 + H[2, 1, i] * Z)
-        assert np.abs(FT[i]) <= grid.min() * (1 + 1e-12)
+        assert np.abs(FT[i]) <= grid.min() * (1 + RTOL_FORM)
         k = np.argmin(grid)
         assert abs(Z[k] - opt.x_A[0, i]) <= 2 * (limit / 400 + limit * 2 * np.pi / 1440)
 
@@ -135,7 +142,7 @@ def test_stroke_limit_from_the_actuator_and_command_dynamics():
     sdof = ActiveSDOF(m=M, mount=mount)
     opt = sdof.optimal_sinusoidal_input([5.0, 50.0, 80.0], amplitude=100.0)
     assert opt.stroke_limit_m == 1e-5 and opt.stroke_limited.all()
-    assert np.allclose(opt.X_A, 1e-5, rtol=1e-12)
+    assert np.allclose(opt.X_A, 1e-5, rtol=RTOL_FORM)  # on the 1e-5 m stroke circle (a radial projection)
     # the command carries the inverse actuator: |U| = |X_A| / |T| (T(f_a) = 1 / (2 zeta) at -90 deg)
     assert opt.U[0, 2] == pytest.approx(1e-5 * 2 * 0.4, rel=1e-12)
     assert np.degrees(opt.phi_U[0, 2] - opt.phi_A[0, 2]) % 360 == pytest.approx(90.0, abs=1e-9)
@@ -153,6 +160,7 @@ def test_device_limits_by_default_static_pressure_and_cavitation():
     assert lim.static_pressure_pa > 0 and lim.min_pressure_pa == P_VAPOUR_PA
     f = np.linspace(1.0, 50.0, 50)
     opt = sdof.optimal_sinusoidal_input(f, amplitude=100.0)
+    # project_onto_discs accepts a point within its own feasibility tolerance, rtol 1e-9 of the radius.
     assert opt.check.ok.all() and np.all(opt.X_A <= 1e-3 * (1 + 1e-9))
     free = sdof.optimal_sinusoidal_input(f, amplitude=100.0, limits=None)
     v = free.check.violations
@@ -211,4 +219,5 @@ def test_internal_outputs_and_plot(tmp_path):
                                                         stroke_limit_m=2e-5)
     fig = opt.plot()
     assert len(fig.axes) == 3
+    # u = 0 is feasible: the reduction is >= 0 up to round-off (8.7 dB per unit relative error, ~1e-14 dB).
     assert np.all(np.isfinite(opt.reduction_db)) and np.all(opt.reduction_db >= -1e-9)
