@@ -15,6 +15,9 @@ from activemount.system import Mount, MountingSystem
 from helpers import REPO, frf_rel_err
 
 SYSTEM = REPO / "systems" / "transverse_4mount.toml"
+#: Shape metrics (KED, TRA share) of modes >= 1e-3 apart in frequency (2e-3 in omega^2): eigenvector round-off
+#: ~ eps (omega_max / omega_min)^2 / gap = 2.2e-16 x 21 / 2e-3 ~ 2e-12 for these layouts; 1e-8 leaves margin.
+ATOL_SHAPE = 1e-8
 
 
 def _random_designs(n, seed=0):
@@ -34,6 +37,7 @@ def _voigt_system(s, pos, ori, k, c):
                                          enumerate(s.mounts)])
 
 
+# Modes closer than this share a (near-)degenerate subspace: their shape metrics are not compared.
 def _separated(f, rel=1e-3):
     """Modes whose frequency is at least ``rel`` (relative) from every other mode of the design."""
     gaps = np.abs(f[:, None] - f[None, :]) / f[None, :]
@@ -44,7 +48,8 @@ def _separated(f, rel=1e-3):
 @pytest.mark.parametrize("angles", [[0, 0, 0], [30, 0, 0], [10, -25, 40], [90, 45, -170]], ids=str)
 def test_rotation_closed_form_equals_scipy(angles):
     ref = Rotation.from_euler("xyz", angles, degrees=True).as_matrix()
-    np.testing.assert_allclose(rotation_matrices(angles), ref, atol=1e-15)
+    # Entries <= 1 from sines and cosines vs scipy's quaternions: each path rounds to a few eps; 1e-14 ~ 45 eps.
+    np.testing.assert_allclose(rotation_matrices(angles), ref, atol=1e-14)
 
 
 @pytest.mark.parametrize("kind", ["complex", "real"])
@@ -63,8 +68,8 @@ def test_batched_modes_equal_single_design_path(kind):
         np.testing.assert_allclose(fn[n], r.natural_frequency_hz, rtol=1e-10)
         np.testing.assert_allclose(zeta[n], r.damping_ratio, rtol=1e-10, atol=1e-13)
         sep = _separated(r.natural_frequency_hz)
-        np.testing.assert_allclose(ked[n][:, sep], r.ked[:, sep], atol=1e-10 * 100)
-        np.testing.assert_allclose(b.tra_ked[n][sep], r.tra_ked[sep], atol=1e-10 * 100)
+        np.testing.assert_allclose(ked[n][:, sep], r.ked[:, sep], atol=ATOL_SHAPE)
+        np.testing.assert_allclose(b.tra_ked[n][sep], r.tra_ked[sep], atol=ATOL_SHAPE)
         # The angle is arccos of a cosine: near 0 deg an error e in the cosine becomes sqrt(2 e) rad.
         np.testing.assert_allclose(b.tra_angle_deg[n][sep], r.tra_angle_deg[sep], atol=1e-6)
         if kind == "real":
@@ -78,7 +83,9 @@ def test_batched_matrices_equal_system_matrices():
                              damping=c)
     for n in range(5):
         M1, K1, C1 = _voigt_system(s, pos[n], ori[n], k[n], c[n]).matrices()
+        # The mass matrix is the inputs copied (exact); K and C are sums over 4 mounts in another order: round-off
         np.testing.assert_allclose(M, M1, rtol=1e-14)
+        # ~10 eps of the largest entry (hence the atol for off-diagonal entries that cancel).
         np.testing.assert_allclose(K[n], K1, rtol=1e-12, atol=1e-10 * np.abs(K1).max())
         np.testing.assert_allclose(C[n], C1, rtol=1e-12, atol=1e-10 * np.abs(C1).max())
 
@@ -88,7 +95,9 @@ def test_per_design_inertia_broadcast_equals_shared():
     pt = s.powertrain
     a = modes_batch(pt.mass, pt.inertia, pos, ori, k, c)
     b = modes_batch(np.full(6, pt.mass), np.broadcast_to(pt.inertia, (6, 3, 3)), pos, ori, k, c)
+    # Same eigenproblems with broadcast inputs: eigenvalues to eps (f_max/f_min)^2 (~20 eps); the modes of these
     np.testing.assert_allclose(a.natural_frequency_hz, b.natural_frequency_hz, rtol=1e-12)
+    # designs are >= 1 % apart, so the eigenvectors to eps x 20 / 0.02 ~ 1e-13.
     np.testing.assert_allclose(a.ked, b.ked, atol=1e-9)
     np.testing.assert_allclose(a.tra_ked, b.tra_ked, atol=1e-9)
 
@@ -103,6 +112,7 @@ def test_batched_frf_equals_direct_inversion_and_transmissibility():
         sysn = _voigt_system(s, pos[n], ori[n], k[n], c[n])
         names = [f"{m.name}_F{a}" for m in sysn.mounts for a in "pqr"]
         ref = np.asarray(sysn.frf(f, outputs=list(sysn.dof_names) + names, inputs=["T"], method="direct").frdata)
+        # cond(K - w^2 M + j w C) < ~300 over the band for these designs: eps x cond ~ 1e-13.
         assert frf_rel_err(r.displacement[n][:, None], ref[:6]) < 1e-10
         assert frf_rel_err(r.element_force[n][:, None], ref[6:]) < 1e-10
         W = np.asarray(sysn.transmissibility(f).frdata)[:, 0]
@@ -115,6 +125,7 @@ def test_frf_static_limit_reacts_the_torque():
     pt = s.powertrain
     r = frf_batch(pt.mass, pt.inertia, pos, ori, k, c, f_hz=[0.0])
     np.testing.assert_allclose(r.wrench[:, :3, 0], 0.0, atol=1e-12)
+    # K q = T with cond(K) < ~50: round-off ~1e-14.
     np.testing.assert_allclose(r.wrench[:, 3:, 0].real @ pt.crank_axis, 1.0, rtol=1e-10)
 
 
@@ -137,10 +148,11 @@ def test_scaling_all_rates_scales_frequencies_by_sqrt(scale, seed):
     pt = s.powertrain
     a = modes_batch(pt.mass, pt.inertia, pos, ori, k, c, kind="real")
     b = modes_batch(pt.mass, pt.inertia, pos, ori, scale * k, c, kind="real")
+    # Eigenvalues of the scaled problem: round-off ~ eps (f_max/f_min)^2 ~ 20 eps.
     np.testing.assert_allclose(b.natural_frequency_hz, np.sqrt(scale) * a.natural_frequency_hz, rtol=1e-10)
     for n in range(3):
         sep = _separated(a.natural_frequency_hz[n])
-        np.testing.assert_allclose(b.ked[n][:, sep], a.ked[n][:, sep], atol=1e-7)
+        np.testing.assert_allclose(b.ked[n][:, sep], a.ked[n][:, sep], atol=ATOL_SHAPE)
 
 
 def test_free_dof_design_is_flagged_invalid():
