@@ -22,6 +22,10 @@ from activemount.system.geometry import connectivity, rotation_matrix
 from helpers import symmetric_system
 
 KP, KQ, KR = 1e5, 2e5, 3e5
+#: Entries by hand (one or two products) vs G^T diag(k) G (sums of a few): a few eps relative (1e-14 = 45 eps) ...
+RTOL_K = 1e-14
+#: ... and exact zeros come out as round-off of entries ~1e5 (N/m, N m/rad): ~eps x 1e5 = 2e-11.
+ATOL_K = 1e-9
 
 
 def _one_mount_k(position):
@@ -56,7 +60,7 @@ def _expected_on_x(a):
 ], ids=["below_cg", "above_cg", "on_plus_x", "on_minus_x"])
 def test_one_mount_on_a_principal_axis_by_hand(position, expected):
     K = _one_mount_k(position)
-    np.testing.assert_allclose(K, expected + expected.T - np.diag(np.diag(expected)), rtol=1e-14, atol=1e-9)
+    np.testing.assert_allclose(K, expected + expected.T - np.diag(np.diag(expected)), rtol=RTOL_K, atol=ATOL_K)
 
 
 def test_four_symmetric_mounts_give_a_diagonal_stiffness():
@@ -65,7 +69,7 @@ def test_four_symmetric_mounts_give_a_diagonal_stiffness():
     pos = [[sx * a, sy * b, 0.0] for sx in (1, -1) for sy in (1, -1)]
     K = assemble(connectivity(np.broadcast_to(np.eye(3), (4, 3, 3)), pos), np.tile([KP, KQ, KR], 4))
     expected = np.diag([4 * KP, 4 * KQ, 4 * KR, 4 * KR * b * b, 4 * KR * a * a, 4 * (KP * b * b + KQ * a * a)])
-    np.testing.assert_allclose(K, expected, rtol=1e-14, atol=1e-9)
+    np.testing.assert_allclose(K, expected, rtol=RTOL_K, atol=ATOL_K)
 
 
 @settings(max_examples=20, deadline=None)
@@ -78,6 +82,7 @@ def test_batched_assembly_equals_looped_g_diag_k_gt(seed):
     outer = element_outer_products(Gt)
     for n in range(5):
         ref = Gt[n].T @ np.diag(k[n]) @ Gt[n]
+        # Batched vs looped sums of 9 products (complex): ~10 eps of the largest entry (atol: entries that cancel).
         np.testing.assert_allclose(K[n], ref, rtol=1e-12, atol=1e-9 * np.abs(ref).max())
         np.testing.assert_allclose(np.tensordot(k[n], outer[n], axes=1), ref, rtol=1e-12,
                                    atol=1e-9 * np.abs(ref).max())
@@ -125,6 +130,7 @@ def test_static_deflection_of_a_symmetric_system_by_hand():
     s = symmetric_system(m=m, a=a, b=b, h=h, k=k)
     q, d = s.static_deflection()
     np.testing.assert_allclose(q, [0, 0, -m * 9.81 / (4 * k[2]), 0, 0, 0], atol=1e-15)
+    # |q|, |d| ~ 1e-3 and K is diagonal here: 1e-15 is ~1e-12 of them, exact zeros stay at round-off.
     np.testing.assert_allclose(d, np.tile([0, 0, -m * 9.81 / (4 * k[2])], (4, 1)), atol=1e-15)
     q, _ = s.static_deflection(torque_nm=50.0, gravity=(0, 0, 0))
     np.testing.assert_allclose(q, [0, 0, 0, 50.0 / (4 * k[2] * b * b), 0, 0], atol=1e-15)
@@ -138,6 +144,7 @@ def test_static_deflection_solves_the_assembled_stiffness():
     q, d = static_deflection(K, Gt, 120.0, e, torque_nm=200.0, gravity=(0, 0, -9.81))
     for n in range(3):
         ref = np.linalg.solve(K[n], np.concatenate([[0, 0, -120.0 * 9.81], 200.0 * e]))
+        # Solves of K with cond(K) < ~1e2: round-off ~1e2 eps; d = Gt q near 0 needs the atol (1e-12 of |d| ~ 1e-3).
         np.testing.assert_allclose(q[n], ref, rtol=1e-12)
         np.testing.assert_allclose(d[n], Gt[n] @ ref, rtol=1e-10, atol=1e-15)
 
@@ -149,6 +156,7 @@ def test_single_and_batched_static_deflection_agree():
     s = MountingSystem(s.powertrain, mounts)
     q1, d1 = s.static_deflection(torque_nm=120.0)
     qb, db = static_deflection_batch(designs_from_system(s, 2), torque_nm=120.0)
+    # Two solves of the same K (cond ~ 40), no component near 0: round-off ~1e2 eps.
     np.testing.assert_allclose(qb, np.broadcast_to(q1, (2, 6)), rtol=1e-12)
     np.testing.assert_allclose(db, np.broadcast_to(np.linalg.norm(d1, axis=1), (2, 4)), rtol=1e-12)
 
@@ -162,6 +170,7 @@ def test_compliant_base_static_deflection_series_springs():
     s = MountingSystem(s.powertrain, [Mount(name=mt.name, position=mt.position, elements=mt.elements, base=base)
                                       for mt in s.mounts])
     q, d = s.static_deflection()
+    # The 12-DOF K with its base (cond ~ 60) solved: round-off ~1e2 eps of the hand value.
     np.testing.assert_allclose(d[:, 2], -m * 9.81 / (4 * kr), rtol=1e-12)
     np.testing.assert_allclose(q[2], -m * 9.81 * (1 / (4 * kr) + 1 / (4 * kb)), rtol=1e-12)
 
