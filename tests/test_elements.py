@@ -48,6 +48,7 @@ def table():
 
 def test_tabulated_hits_table_points_and_interpolates_monotonically(table):
     k, c = table.rates(table.frequency_hz)
+    # At the table's own points the interpolant returns them: a few ulp.
     np.testing.assert_allclose(k, table.stiffness, rtol=1e-14)
     np.testing.assert_allclose(c, table.damping, rtol=1e-14)
     f = np.linspace(0, 100, 1001)

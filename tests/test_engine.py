@@ -71,6 +71,7 @@ def test_engine_torque_demodulates_to_the_table_amplitude():
     t = np.arange(0, 6.0, 1 / fs)
     T = e.torque(t, ru, orders=[2.0])
     tm, A = order_track(t, T, ru.crank_angle(t), 2.0, cycles=4)
+    # 4-cycle windows span up to 6 % of the speed at 500 rpm/s: amplitude curvature and chirp leakage, < 1 %.
     np.testing.assert_allclose(np.abs(A[0]), e.amplitude_nm(2.0, ru.rpm_at(tm)), rtol=0.01, atol=0.5)
 
 

@@ -27,11 +27,13 @@ def central_difference(exc, t, h=1e-7):
                          ids=["step", "sinusoid"])
 def test_rate_is_derivative_of_displacement(exc):
     t = np.linspace(0.002, 0.2, 97)
+    # Central difference, h = 1e-7 s: truncation (h omega)^2 / 6 ~ 2e-11, round-off eps |x| / h ~ 1e-11 m/s.
     np.testing.assert_allclose(exc.x_dot(t), central_difference(exc, t), rtol=1e-5, atol=1e-7)
 
 
 def test_step_end_values_and_continuity():
     e = step_excitation(0.0, 3.7, 0.01, t_start_s=0.02)
+    # Values, not tolerances: approx's default rel 1e-6 covers the raised cosine's round-off at its ends and middle.
     assert e.x(0.0) == 0.0 and e.x(0.03) == pytest.approx(3.7e-3) and e.x(1.0) == pytest.approx(3.7e-3)
     assert e.x(0.025) == pytest.approx(1.85e-3)
     assert e.x_dot(0.02) == 0.0 and abs(e.x_dot(0.03)) < 1e-12  # rate continuous (zero at both ends)
@@ -54,8 +56,10 @@ def test_profile_interpolates_samples_with_continuous_rate(tmp_path):
     p = tmp_path / "p.csv"
     p.write_text("# comment\ntime_s,displacement_mm\n" + "".join(f"{a},{b}\n" for a, b in zip(t, x)))
     e = read_profile(p)
+    # At its own samples the spline returns them, to round-off of the mm -> m conversion.
     np.testing.assert_allclose(e.x(t), x * 1e-3, rtol=1e-12)
     tt = np.linspace(0.1, 0.9, 33)
+    # Cubic-spline rate, h = 5 ms: error ~ (omega h)^3 / 24 = 3.5e-5 of the 7.5e-3 m/s amplitude, inside atol and rtol.
     np.testing.assert_allclose(e.x_dot(tt), 0.4e-3 * 6 * np.pi * np.cos(6 * np.pi * tt), rtol=2e-3, atol=2e-6)
     with pytest.raises(OutOfRangeError, match=r"t_end = 2 s lies beyond the profile's last sample \(1 s\)"):
         simulate(MOUNT_D, e, 2.0)

@@ -80,6 +80,7 @@ def test_converges_to_the_harmonic_fixed_point_which_is_the_bound(system, rpm):
     assert abs(_db(cost, h.cost_active[0])) < 0.05
     for k, n in enumerate(FOUR):
         assert abs(amps[n] - h.forces_active[k, 0]) < 0.02 * math.sqrt(h.cost_active[0])
+    # The run's weights keep a ripple at twice the order (step 1/10 per cycle) that the fixed point averages out: 1 %.
     assert abs(amps["engine_x_A"]) == pytest.approx(abs(h.x_A[0, 0]), rel=0.01)
     # convergence within the stated rate: time constant 10 cycles for the weights, 5 for the excess cost;
     # the excess starts at passive / optimum and must fall to 10^(0.05) - 1 (0.5 dB)
@@ -127,6 +128,7 @@ def test_phase_error_with_a_binding_stroke_gives_the_biased_fixed_point(system):
     for _ in range(20000):
         W = W - mu * np.vdot(Gh, D + G * W)
         W = W * min(1.0, 1e-4 / abs(W))
+    # Iteration contracts by |1 - 0.2 e^(j 60 deg)| = 0.92 a step: after 20000 steps the closed form to round-off.
     assert h.command[0, 0] == pytest.approx(W, rel=1e-8)
     assert h.gap_to_bound_db[0] > 0.1                          # worse than the bound: the bias is real
     r = simulate_fxlms(system, 900.0, outputs=FOUR, t_end_s=6.0, limits=lim, secondary_path_error_deg=60.0)
@@ -137,6 +139,7 @@ def test_phase_error_with_a_binding_stroke_gives_the_biased_fixed_point(system):
 def test_phase_error_beyond_90_degrees_diverges_and_the_safeguard_says_so(system, theta):
     h = harmonic_fxlms(system, 900.0, outputs=FOUR, secondary_path_error_deg=theta)
     assert not h.stable[0] and np.isnan(h.cost_active[0])
+    # cos of the rotated scalar model, round-off ~eps / |cos theta| (|cos theta| >= 0.17).
     assert h.stability_margin[0] == pytest.approx(math.cos(math.radians(theta)), rel=1e-9)
     assert "UNSTABLE" in h.summary()
     with pytest.raises(FxLMSDivergenceError, match=r"diverged: the error power rose to .* phase error .* 90 deg"):
@@ -158,6 +161,7 @@ def test_leakage_biases_the_fixed_point_as_stated(system):
     H = np.asarray(system.frf([30.0], outputs=FOUR, inputs=["T", "engine_u"], method="direct").frdata)[:, :, 0]
     G, D = H[:, 1], 100.0 * H[:, 0]
     lam = np.vdot(G, G).real
+    # Closed form of a scalar fixed point: round-off, ~1e2 eps.
     assert h.command[0, 0] == pytest.approx(-np.vdot(G, D) / (lam * (1 + beta)), rel=1e-9)
     assert h.gap_to_bound_db[0] > 0
     r = simulate_fxlms(system, 900.0, outputs=FOUR, t_end_s=3.0, leakage=beta)
@@ -210,6 +214,7 @@ def test_two_actuators_converge_to_the_complex_least_squares_optimum(system):
     two = system_from_dict(data)
     h = harmonic_fxlms(two, 1500.0, outputs=FOUR)
     b = least_squares_bound(two, h.f_hz, outputs=FOUR, limits=None)
+    # Normal equations (the averaged map) vs lstsq (the bound): round-off x cond(G_u)^2, two near-parallel actuators.
     np.testing.assert_allclose(h.command, b.command, rtol=1e-8)
     r = simulate_fxlms(two, 1500.0, outputs=FOUR, t_end_s=8.0)
     assert abs(_db(_td_cost(r)[0], h.cost_active[0])) < 0.05
@@ -234,6 +239,7 @@ def test_order_sweep_with_a_feedback_controller_against_an_independent_closed_lo
     H = np.asarray(loop(2j * np.pi * f)).reshape(len(FOUR) + 1, 1, f.size)[:, 0]
     A = inline_four().amplitude_nm(2.0, rpm)
     F, U = sw.feedback[0]
+    # Two realizations of one closed loop evaluated: eps x cond(sI - A) (~3e5 for this plant) ~ 1e-10.
     np.testing.assert_allclose(F, H[:4] * A, rtol=1e-7)
     np.testing.assert_allclose(U[0], H[4] * A, rtol=1e-7)
     c = sw.costs(0)
@@ -305,6 +311,7 @@ def test_feedback_closed_loop_of_a_shipped_design_agrees_with_its_own_evaluation
     f = 2.0 * rpm / 60
     ev = design.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": 100.0})
     F, U = sw.feedback[0]
+    # Two realizations of one closed loop with a synthesized controller: eps x cond(sI - A_cl), with room to spare.
     np.testing.assert_allclose(F, ev.closed_loop[:, 0, :], rtol=1e-6)
     np.testing.assert_allclose(U, ev.actuator[:, 0, :], rtol=1e-6)
 
@@ -317,6 +324,7 @@ def test_two_degree_of_freedom_design_in_the_order_sweep_agrees_with_its_own_eva
     sw = order_sweep(system, 100.0, rpm, outputs=FOUR, controller=design)
     ev = design.evaluate(f_hz=2.0 * rpm / 60, outputs=FOUR, inputs=["T"], input_amplitude={"T": 100.0})
     F, U = sw.feedback[0]
+    # As above: two realizations of one closed loop, eps x cond(sI - A_cl).
     np.testing.assert_allclose(F, ev.closed_loop[:, 0, :], rtol=1e-6)
     np.testing.assert_allclose(U, ev.actuator[:, 0, :], rtol=1e-6)
 
@@ -343,4 +351,5 @@ def test_harmonic_convergence_closed_form_and_limits(system):
     with pytest.raises(ParameterError, match=r"'step_size' = 1.5"):
         harmonic_convergence_cycles(system, 900.0, step_size=1.5)
     with pytest.raises(ParameterError, match=r"'tol_db' = 0"):
+        # An invalid value: the error it raises is what is tested.
         harmonic_convergence_cycles(system, 900.0, tol_db=0.0)

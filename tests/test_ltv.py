@@ -23,6 +23,7 @@ def test_equal_stages_are_one_stage():
     a = simulate(same, exc, 0.3, dt=1e-4)
     b = simulate(LTVHydraulicMount.single_stage(MOUNT_D), exc, 0.3, dt=1e-4)
     assert len(a.info["switch_times"]) > 4
+    # Equal stages: a switch only restarts the same exponential; 3000 steps' round-off ~ N eps = 7e-13.
     assert maxrel(a.signal("F_T"), b.signal("F_T")) < 1e-11
 
 
@@ -87,6 +88,7 @@ def test_from_nonlinear_uses_secant_compliances():
     ltv = LTVHydraulicMount.from_nonlinear(MOUNT_D_NONLINEAR)
     edges = [-0.98e5, -6e4, 1e5, 4e5]
     V = MOUNT_D_NONLINEAR.top.volume(np.array(edges))
+    # The same secant quotient as the model's: a few ulp.
     np.testing.assert_allclose(ltv.compliances, np.diff(V) / np.diff(edges), rtol=1e-14)
     assert ltv.compliances[0] > 2.5e-11 > ltv.compliances[2]  # vacuum stage softer, loading stage stiffer
     assert not ltv.base.free_decoupler

@@ -24,6 +24,7 @@ from activemount.reproductions import table1_comparison
 
 @pytest.fixture(scope="module")
 def table1():
+    # Integrator rtol 1e-5: far below the 30 % and factor-1.5 comparisons of Table 1.
     return table1_comparison(MOUNT_D_NONLINEAR, rtol=1e-5)
 
 
@@ -95,6 +96,7 @@ def test_analytic_and_finite_difference_jacobians_give_the_same_response():
     fd = simulate(MOUNT_D_NONLINEAR, prof, 2.0, jacobian="finite-difference")
     assert ana.info["jacobian"] == "analytic" and ana.info["njev"] > 0
     F = ana.signal("F_T")
+    # Each run's global error is ~rtol (default 1e-5) of the peak force; 1e-4 = 10 rtol covers both.
     assert np.max(np.abs(fd.signal("F_T") - F)) < 1e-4 * np.max(np.abs(F))
     assert ana.info["nfev"] < fd.info["nfev"] - 4 * fd.info["njev"]
 
