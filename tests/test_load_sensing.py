@@ -42,8 +42,10 @@ def _block_frf(blk, f_hz, output):
 def test_nominal_estimate_is_the_true_force_of_the_linear_model(mount):
     m = LoadSensedMount(mount)
     blk = m.statespace(internal=True)
+    # State-space block vs closed forms: eps x cond(sI - A), ~1e2 eps here.
     np.testing.assert_allclose(_block_frf(blk, F, "F_T_est"), mount.dynamic_stiffness(F), rtol=1e-10)
     np.testing.assert_allclose(_block_frf(blk, F, "p_1"), _pressure_per_x(mount, F), rtol=1e-10)
+    # F_est - F in closed form: round-off of terms ~|K| over |K| at the notch (depth 0.03): ~30 eps.
     assert np.max(np.abs(m.sensing_error(F).relative_error)) < 1e-12
 
 
@@ -54,6 +56,7 @@ def test_estimate_error_of_wrong_parameters_equals_the_closed_form():
     dF = (sensor.k_r - MOUNT_D.k_r) + (sensor.b_r - MOUNT_D.b_r) * s + (sensor.A_r - MOUNT_D.A_r) * _pressure_per_x(
         MOUNT_D, F)
     err = m.sensing_error(F)
+    # A difference of two near-equal FRFs: its round-off is ~eps of |F| (the atol), far below 1e-9 of it.
     np.testing.assert_allclose(err.estimate - err.true, dF, rtol=1e-9, atol=1e-9 * np.abs(err.true).max())
     blk = m.statespace(internal=True)
     np.testing.assert_allclose(_block_frf(blk, F, "F_T_est") - _block_frf(blk, F, "F_T"), dF, rtol=1e-8,
@@ -114,6 +117,7 @@ def test_plant_reports_the_estimate_and_both_frf_methods_agree(tmp_path):
 def test_nominal_sensor_in_the_plant_equals_the_force(tmp_path):
     s = _sensed_system(tmp_path)
     frd = np.asarray(s.frf(F, outputs=["b_Fr", "b_Fr_est"], method="statespace").frdata)
+    # The nominal estimate's row reproduces the force's: round-off of its terms, ~eps x cond(sI - A).
     np.testing.assert_allclose(frd[1], frd[0], rtol=1e-9, atol=1e-12 * np.abs(frd[0]).max())
 
 

@@ -50,6 +50,7 @@ def test_fractional_rubber_plus_fluid_path_within_1_percent_and_1_degree(frac_fi
     # the report's per-frequency error is the error against the data
     rep = frac_fit.fit
     assert rep.magnitude_error.shape == F_BAND.shape
+    # The report's error is this same expression: round-off, a few eps.
     np.testing.assert_allclose(rep.magnitude_error,
                                np.abs(frac_fit.dynamic_stiffness(F_BAND)) / np.abs(fractional_hydraulic(F_BAND)) - 1,
                                atol=1e-12)
@@ -73,6 +74,7 @@ def test_fit_is_stable_and_minimal(frac_fit):
     for lam in np.linalg.eigvals(A):
         ctrb = np.linalg.svd(np.hstack([A - lam * np.eye(n), B]), compute_uv=False)
         obsv = np.linalg.svd(np.vstack([A - lam * np.eye(n), C]), compute_uv=False)
+        # A lost mode shows as sigma_min ~ eps sigma_max; 1e-8 is far above round-off, below a genuine mode's.
         assert ctrb[-1] > 1e-8 * ctrb[0] and obsv[-1] > 1e-8 * obsv[0]
 
 
@@ -82,6 +84,7 @@ def test_state_space_equals_dynamic_stiffness(frac_fit):
     f = np.geomspace(0.01, 1e4, 300)
     w = 2 * np.pi * f
     H = np.asarray(ss(1j * w))
+    # Pole-residue form vs its state space: eps x cond(sI - A) over the band, ~1e2 eps here.
     np.testing.assert_allclose(H[0, 0] + 1j * w * H[0, 1], frac_fit.dynamic_stiffness(f), rtol=1e-10)
     # and at zero frequency through python-control's DC gain
     np.testing.assert_allclose(np.ravel(control.dcgain(ss))[0], frac_fit.static_stiffness, rtol=1e-10)
@@ -92,8 +95,11 @@ def test_a_rational_stiffness_is_recovered_exactly_at_its_own_order():
     f = np.geomspace(1, 200, 60)
     e = fit_rational(f, MOUNT_D.dynamic_stiffness(f))
     assert e.order == 2
+    # Vector fitting of exact order-2 data: poles to eps x cond of the column-scaled least squares, < 1e-10.
     np.testing.assert_allclose(np.sort_complex(e.poles), np.sort_complex(np.linalg.eigvals(MOUNT_D.statespace().A)),
                                rtol=1e-7)
+    # The s-term dominates only at the band's top (b_r omega / |K| ~ 0.6 at 200 Hz, ~3e-3 at 1 Hz): it is less well
+    # determined than the poles; K(0) lies below the data, whose 1 Hz end is within (1 / 19)^2 = 3e-3 of it.
     np.testing.assert_allclose(e.c, MOUNT_D.b_r, rtol=1e-6)
     np.testing.assert_allclose(e.static_stiffness, MOUNT_D.static_stiffness, rtol=1e-8)
 
