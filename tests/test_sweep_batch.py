@@ -70,7 +70,8 @@ def test_batched_modes_equal_single_design_path(kind):
         sep = _separated(r.natural_frequency_hz)
         np.testing.assert_allclose(ked[n][:, sep], r.ked[:, sep], atol=ATOL_SHAPE)
         np.testing.assert_allclose(b.tra_ked[n][sep], r.tra_ked[sep], atol=ATOL_SHAPE)
-        # The angle is arccos of a cosine: near 0 deg an error e in the cosine becomes sqrt(2 e) rad.
+        # The angle is arccos of a cosine: an error e in the cosine becomes e / sin(angle) rad (sqrt(2 e) near
+        # 0 deg); these layouts' separated modes are above 7 deg, so ~8 e with e ~ ATOL_SHAPE's 2e-12 bound.
         np.testing.assert_allclose(b.tra_angle_deg[n][sep], r.tra_angle_deg[sep], atol=1e-6)
         if kind == "real":
             np.testing.assert_allclose(b.modal_damping_estimate[n], r.modal_damping_estimate, rtol=1e-9)
