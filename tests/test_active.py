@@ -221,7 +221,7 @@ def test_piezo_static_values_hand_derived():
     KTA0 = k_sL * k_e / (a + k_fs)
     assert PIEZO_MOUNT_FORCE_LEVER.static_stiffness == pytest.approx(KTP0, rel=RTOL_FORM)
     assert PIEZO_MOUNT_FORCE_LEVER.static_active_stiffness == pytest.approx(KTA0, rel=RTOL_FORM)
-    # Round values: KTP0 neglects k_fL k_fs / a (4e-6 relative), KTA0 neglects (k_s + k_fs) / a (1.2e-3).
+    # Round values: KTP0 neglects k_fL k_fs / a (4e-6 relative), KTA0 neglects (k_s + k_fs) / k_e (1.2e-3).
     assert KTP0 == pytest.approx(3.0e5, rel=1e-3) and KTA0 == pytest.approx(1.0e4, rel=2e-3)
     # high frequency: the seal damper locks the small piston
     f = 1e7

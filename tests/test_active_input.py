@@ -222,7 +222,7 @@ def test_disc_projection_against_cvxpy(seed):
     cons = [cp.norm(v - np.array([c.real, c.imag])) <= r for c, r in zip(centers, radii)]
     cp.Problem(cp.Minimize(cp.sum_squares(v - np.array([p.real, p.imag]))), cons).solve()
     # Clarabel stops at a gap of 1e-8 of the objective (~|p|^2); the objective's Hessian is 2 I, so its minimiser is
-    # only accurate to the square root: 1e-4 (1 + |p|) (a weakly binding disc leaves nothing better).
+    # only accurate to the square root: 1e-4 (1 + |p|) (a barely binding disc has a multiplier near 0).
     assert ok and abs(z - complex(*v.value)) < 1e-4 * (1 + abs(p))
     # project_onto_discs' own feasibility tolerance (rtol 1e-9 of each radius).
     assert np.all(np.abs(z - centers) <= radii * (1 + 1e-9))

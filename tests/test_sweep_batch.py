@@ -71,7 +71,7 @@ def test_batched_modes_equal_single_design_path(kind):
         np.testing.assert_allclose(ked[n][:, sep], r.ked[:, sep], atol=ATOL_SHAPE)
         np.testing.assert_allclose(b.tra_ked[n][sep], r.tra_ked[sep], atol=ATOL_SHAPE)
         # The angle is arccos of a cosine: an error e in the cosine becomes e / sin(angle) rad (sqrt(2 e) near
-        # 0 deg); these layouts' separated modes are above 7 deg, so ~8 e with e ~ ATOL_SHAPE's 2e-12 bound.
+        # 0 deg); these layouts' separated modes are above 7 deg: ~8 e rad, e <= 2e-12 (ATOL_SHAPE), << 1e-6 deg.
         np.testing.assert_allclose(b.tra_angle_deg[n][sep], r.tra_angle_deg[sep], atol=1e-6)
         if kind == "real":
             np.testing.assert_allclose(b.modal_damping_estimate[n], r.modal_damping_estimate, rtol=1e-9)
@@ -85,8 +85,8 @@ def test_batched_matrices_equal_system_matrices():
     for n in range(5):
         M1, K1, C1 = _voigt_system(s, pos[n], ori[n], k[n], c[n]).matrices()
         # The mass matrix is the inputs copied (exact); K and C are sums over 4 mounts in another order: round-off
-        np.testing.assert_allclose(M, M1, rtol=1e-14)
         # ~10 eps of the largest entry (hence the atol for off-diagonal entries that cancel).
+        np.testing.assert_allclose(M, M1, rtol=1e-14)
         np.testing.assert_allclose(K[n], K1, rtol=1e-12, atol=1e-10 * np.abs(K1).max())
         np.testing.assert_allclose(C[n], C1, rtol=1e-12, atol=1e-10 * np.abs(C1).max())
 
@@ -97,8 +97,8 @@ def test_per_design_inertia_broadcast_equals_shared():
     a = modes_batch(pt.mass, pt.inertia, pos, ori, k, c)
     b = modes_batch(np.full(6, pt.mass), np.broadcast_to(pt.inertia, (6, 3, 3)), pos, ori, k, c)
     # Same eigenproblems with broadcast inputs: eigenvalues to eps (f_max/f_min)^2 (~20 eps); the modes of these
+    # designs are ~1 % or more apart, so the eigenvectors to eps x 20 / 0.02 ~ 2e-13.
     np.testing.assert_allclose(a.natural_frequency_hz, b.natural_frequency_hz, rtol=1e-12)
-    # designs are >= 1 % apart, so the eigenvectors to eps x 20 / 0.02 ~ 1e-13.
     np.testing.assert_allclose(a.ked, b.ked, atol=1e-9)
     np.testing.assert_allclose(a.tra_ked, b.tra_ked, atol=1e-9)
 
