@@ -28,12 +28,19 @@ finite = st.floats(-1e3, 1e3, allow_nan=False)
 vec3 = arrays(float, 3, elements=st.floats(-2.0, 2.0))
 angles = arrays(float, (5, 3), elements=st.floats(-360.0, 360.0))
 
+EPS = np.finfo(float).eps
+#: Rotation entries (<= 1) by two routes (products of cos/sin here; scipy's quaternion product and its
+#: squares): each within ~10 eps; 1e-14 (45 eps) leaves room for another libm or FMA.
+ATOL_ROTATION = 1e-14
+#: Products of entries <= 2 and a sum (terms <= 4) by two routes: each within ~2 ulp of 8, 4e-15; 1e-12 is well above.
+ATOL_CROSS = 1e-12
+
 
 @pytest.mark.parametrize("angles_deg", [[0, 0, 0], [30, 0, 0], [0, -45, 0], [0, 0, 120], [10, -25, 40],
                                         [90, 45, -170]], ids=lambda a: "_".join(map(str, a)))
 def test_rotation_matrix_equals_scipy(angles_deg):
     ref = Rotation.from_euler("xyz", angles_deg, degrees=True).as_matrix()
-    np.testing.assert_allclose(rotation_matrix(angles_deg), ref, atol=1e-15)
+    np.testing.assert_allclose(rotation_matrix(angles_deg), ref, atol=ATOL_ROTATION)
 
 
 @settings(max_examples=40, deadline=None)
@@ -42,16 +49,17 @@ def test_stacked_rotations_equal_scipy_and_are_proper_orthonormal(a):
     R = rotation_matrix(a.reshape(5, 1, 3))  # extra batch axis: any leading shape
     assert R.shape == (5, 1, 3, 3)
     R = R[:, 0]
-    np.testing.assert_allclose(R, Rotation.from_euler("xyz", a, degrees=True).as_matrix(), atol=1e-14)
-    np.testing.assert_allclose(np.swapaxes(R, 1, 2) @ R, np.broadcast_to(np.eye(3), R.shape), atol=1e-14)
-    np.testing.assert_allclose(np.linalg.det(R), 1.0, rtol=1e-13)
+    np.testing.assert_allclose(R, Rotation.from_euler("xyz", a, degrees=True).as_matrix(), atol=ATOL_ROTATION)
+    np.testing.assert_allclose(np.swapaxes(R, 1, 2) @ R, np.broadcast_to(np.eye(3), R.shape), atol=ATOL_ROTATION)
+    # the determinant of a matrix orthonormal to ~10 eps: 1 to a few times that
+    np.testing.assert_allclose(np.linalg.det(R), 1.0, rtol=10 * ATOL_ROTATION)
 
 
 @settings(max_examples=40, deadline=None)
 @given(r=vec3, v=vec3)
 def test_skew_is_the_cross_product(r, v):
-    np.testing.assert_allclose(skew(r) @ v, np.cross(r, v), atol=1e-12)
-    np.testing.assert_allclose(skew(r[None])[0], skew(r), atol=0)
+    np.testing.assert_allclose(skew(r) @ v, np.cross(r, v), atol=ATOL_CROSS)
+    np.testing.assert_allclose(skew(r[None])[0], skew(r), atol=0)  # the same entries assigned: exact
 
 
 @settings(max_examples=40, deadline=None)
@@ -59,7 +67,7 @@ def test_skew_is_the_cross_product(r, v):
 def test_mount_transform_is_rigid_body_point_motion(r, t, theta):
     # A point at r of a body translating by t and rotating by the small angle theta moves by t + theta x r.
     q = np.concatenate([t, theta])
-    np.testing.assert_allclose(mount_transform(r) @ q, t + np.cross(theta, r), atol=1e-12)
+    np.testing.assert_allclose(mount_transform(r) @ q, t + np.cross(theta, r), atol=ATOL_CROSS)
 
 
 def test_connectivity_rows_are_transform_transposed_times_axis():
@@ -71,6 +79,7 @@ def test_connectivity_rows_are_transform_transposed_times_axis():
     assert Gt.shape == (9, 6)
     for i in range(3):
         for a in range(3):
+            # terms <= 0.4: each route (np.cross; a matmul, maybe with FMA) within ~2 ulp of 0.8, 2e-16
             np.testing.assert_allclose(Gt[3 * i + a], mount_transform(pos[i]).T @ R[i][:, a], atol=1e-15)
 
 
@@ -80,9 +89,10 @@ def test_connectivity_with_compliant_base_columns():
     R = rotation_matrix([[0, 0, 0], [20, -10, 30]])
     pos = [[0.1, 0.2, -0.1], [-0.3, 0.1, 0.0]]
     Gt = connectivity(R, pos, [None, 6], ndof=9)
+    # copies, negated copies and zeros of the same arithmetic: exact
     np.testing.assert_allclose(Gt[:, :6], connectivity(R, pos), atol=0)
     np.testing.assert_allclose(Gt[:3, 6:], 0.0)
-    np.testing.assert_allclose(Gt[3:, 6:], -R[1].T, atol=1e-15)
+    np.testing.assert_allclose(Gt[3:, 6:], -R[1].T, atol=0)
 
 
 @settings(max_examples=20, deadline=None)
@@ -93,6 +103,7 @@ def test_batched_connectivity_equals_looped(seed):
     pos = rng.uniform(-0.5, 0.5, (4, 2, 3))
     Gt = connectivity(R, pos)
     for n in range(4):
+        # elementwise products and sums (np.cross, no BLAS) on each slice: bit-identical
         np.testing.assert_allclose(Gt[n], connectivity(R[n], pos[n]), atol=0)
 
 
@@ -117,7 +128,8 @@ def test_batched_tra_direction_equals_looped_and_is_acute(seed):
     e = rng.normal(size=3)
     a = tra_direction(inertia, e)
     for n in range(4):
-        np.testing.assert_allclose(a[n], tra_direction(inertia[n], e), atol=1e-14)
+        # a 3x3 solve of condition <= 5 (moments 1 to 5), normalised: round-off ~eps cond
+        np.testing.assert_allclose(a[n], tra_direction(inertia[n], e), atol=100 * EPS * np.linalg.cond(inertia[n]))
         assert a[n] @ e > 0
         # I a is parallel to e_T: the defining property of the TRA
         Ia = inertia[n] @ a[n]
@@ -126,6 +138,7 @@ def test_batched_tra_direction_equals_looped_and_is_acute(seed):
 
 def test_principal_moments_of_rotated_tensor():
     Q = Rotation.from_euler("xyz", [10, 20, 30], degrees=True).as_matrix()
+    # symmetric eigenvalues are perfectly conditioned: error ~ few eps ||I|| = 5, ~1e-15 relative to 2
     np.testing.assert_allclose(principal_moments(Q @ np.diag([5.0, 2.0, 4.0]) @ Q.T), [2.0, 4.0, 5.0], rtol=1e-13)
 
 

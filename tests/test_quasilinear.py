@@ -59,6 +59,7 @@ def test_mechanical_form_equals_fluid_closed_form_and_jacobian(free):
         Pp[k] *= np.exp(h)
         Pm[k] *= np.exp(-h)
         fd = (_stiffness(s, Pp) - _stiffness(s, Pm)) / (2 * h)
+        # central difference: truncation ~h^2 = 1e-12, round-off ~1e2 eps / h = 2e-8 (relative to max |K|)
         assert np.max(np.abs(fd - G[:, k])) < 1e-6 * np.max(np.abs(K)), list(mech)[k]
 
 
@@ -71,6 +72,8 @@ def test_one_amplitude_cannot_split_rubber_from_fluid():
              m_i=beta * p["m_i"], b_i=beta * p["b_i"])
     f = np.geomspace(0.1, 1000, 300)
     assert min(q.values()) > 0 and abs(q["k_r"] / p["k_r"] - 1) > 0.1
+    # one rational K from two algebraically related parameter sets: round-off ~1e2 eps, far below 1e-10;
+    # a member outside the family changes K by O(10 %)
     assert_rel_close(HydraulicMount.from_mechanical(**q).dynamic_stiffness(f), MOUNT_D.dynamic_stiffness(f),
                      1e-10, "equivalent mounts")
 
@@ -98,7 +101,7 @@ def test_mount_at_amplitude_is_a_hydraulic_mount_with_consistent_statespace():
         ss = TRUTH.statespace(0.5)
     assert isinstance(h, HydraulicMount) and h.A_r == MOUNT_D.A_r
     assert ss.input_labels == ["x", "x_dot"] and ss.output_labels == ["F_T"]
-    assert_rel_close(ss_dynamic_stiffness(ss, f), TRUTH.dynamic_stiffness(f, 0.5), 1e-9, "state space")
+    assert_rel_close(ss_dynamic_stiffness(ss, f), TRUTH.dynamic_stiffness(f, 0.5), RTOL_EXACT, "state space")
     # the truth at 0.5 mm is Mount D with R_i and C_1 scaled as the generator documents
     ref = MOUNT_D.replace(R_i=MOUNT_D.R_i * 2.5, C_1=MOUNT_D.C_1 * 1.15)
     assert_rel_close(h.dynamic_stiffness(f), ref.dynamic_stiffness(f), 1e-12, "truth")
@@ -126,6 +129,8 @@ def test_data_derived_start_lands_near_the_identifiable_truth():
         start = data_derived_start(f, K, "low")
         t = TRUTH.at(a)
         s = HydraulicMount.from_mechanical(**start)
+        # the plateaus come from Re K at the band's two end points, each with the data's 1 % noise: 2 sigma;
+        # the tail correction they need is ~17 % of k_inf - k_0 at 50 Hz, so a wrong one fails
         assert s.static_stiffness == pytest.approx(t.static_stiffness, rel=0.02)
         assert s.high_frequency_stiffness == pytest.approx(t.high_frequency_stiffness, rel=0.02)
         # the Im K peak sits slightly below w_p when the track is well damped (3.5 % at 1 mm)
@@ -181,6 +186,7 @@ def test_characteristics_match_truth_with_their_uncertainty(example_fit):
                     track_resonance_hz=t.track_resonance_hz)
         for name, v in true.items():
             est, rstd = fit.characteristics[name][j], fit.characteristics_relative_std[name][j]
+            # 4 sigma of the fit's reported std; the floor covers the linearised std's second-order bias (~noise^2)
             assert abs(est / v - 1) < max(4 * rstd, 1e-3), (name, a, est, v, rstd)
             assert rstd < 0.01
 
@@ -202,6 +208,7 @@ def test_independent_amplitudes_flag_the_split_but_keep_characteristics():
     assert {"k_r", "k_1", "k_2", "m_i", "b_i"} <= set(fit.poorly_identified_names)
     assert not np.any(fit.poorly_identified["b_r"])
     for j, a in enumerate(TRUTH.amplitudes_mm):
+        # the characteristic stays resolved (std < 1 %, next line): within that bound of the truth
         assert fit.characteristics["track_resonance_hz"][j] == pytest.approx(TRUTH.at(a).track_resonance_hz, rel=0.01)
         assert fit.characteristics_relative_std["track_resonance_hz"][j] < 0.01
     em, ea = _errors_vs(m, TRUTH, np.linspace(1, 50, 200), TRUTH.amplitudes_mm)
@@ -273,7 +280,9 @@ def test_free_decoupler_regimes(regime, f):
     assert em < 0.02 and ea < 1.5, (em, ea)
     for j, a in enumerate(truth.amplitudes_mm):
         true = truth.at(a).decoupler_resonance_hz
-        assert m.fit.characteristics["decoupler_resonance_hz"][j] == pytest.approx(true, rel=0.03)
+        rstd = m.fit.characteristics_relative_std["decoupler_resonance_hz"][j]
+        # 4 sigma of the fit's reported std (0.5-2.2 % at 1 % noise), as for the track's characteristics
+        assert m.fit.characteristics["decoupler_resonance_hz"][j] == pytest.approx(true, rel=4 * rstd)
     for name, vals in m.parameters.items():  # whatever the fit calls identified is right
         ok = ~m.fit.poorly_identified[name]
         assert np.all(np.abs(vals / truth.parameters[name] - 1)[ok] < 0.05), name
@@ -331,7 +340,7 @@ def test_element_from_parameter_file(tmp_path):
     assert isinstance(el, HydraulicMount) and name == "m"
     ref = estimate_quasilinear(read_stiffness_data(DATA_FILE), A_r=3.31e-3).at(0.5)
     f = np.linspace(1, 50, 20)
-    assert_rel_close(el.dynamic_stiffness(f), ref.dynamic_stiffness(f), 1e-9, "file element")
+    assert_rel_close(el.dynamic_stiffness(f), ref.dynamic_stiffness(f), RTOL_EXACT, "file element")
     assert el.statespace().nstates == 2
     p.write_text('model = "quasilinear"\ndata = "missing.csv"\namplitude_mm = 0.5\n')
     with pytest.raises(SystemFileError, match=r"m.toml: key 'data' = .*missing.csv': no such file"):
@@ -370,6 +379,7 @@ def test_interpolation_is_linear_in_amplitude():
     m = QuasiLinearMount(amplitudes_mm=[0.5, 1.5], parameters=dict(
         k_r=[3e5, 2e5], b_r=[400.0, 400.0], k_1=[4e5, 4e5], k_2=[1e4, 1e4], m_i=[30.0, 30.0], b_i=[200.0, 600.0]))
     p = m.parameters_at(1.0)
+    # linear interpolation at the midpoint: a few eps
     assert p["k_r"] == pytest.approx(2.5e5, rel=1e-12) and p["b_i"] == pytest.approx(400.0, rel=1e-12)
 
 

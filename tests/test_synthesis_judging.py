@@ -22,12 +22,20 @@ from activemount.io.design import load_design, run_design
 from activemount.synthesis.loop import close_loop
 from activemount.synthesis.lqg import lqg  # the function (syn.lqg is the module once it is imported)
 
-from helpers import REPO
+from helpers import REPO, RTOL_EXACT
 
 POWERTRAIN = ["lqg", "h2", "hinf", "h2_2dof"]
 FORCES = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq"]
 T0 = 100.0  # N m, the judging torque
 F_WIDE = np.geomspace(0.5, 500.0, 3001)
+#: F_WIDE's relative step (1000 points a decade): a smooth peak lies between the grid maximum's neighbours.
+F_STEP = F_WIDE[1] / F_WIDE[0] - 1
+#: The same band figure from two routes to the closed-loop FRFs (the loop's state space; the plant's and K's):
+#: round-off up to eps cond(sI - A) ~ 2e-8 relative (cond <= 1.1e8, the loops' fastest against slowest
+#: states); 1e-6 dB is 2.3e-7 relative, and a wrong definition (amplitude for power, another band) is > 0.1 dB.
+ATOL_DB = 1e-6
+#: ACTIVE_MOUNT_D's 1 mm stroke limit: a parameter read back (approx's default rel 1e-6), not a tolerance.
+STROKE_LIMIT_M = 1e-3
 
 
 def _design_path(name):
@@ -74,14 +82,14 @@ def test_reported_amplification_is_the_independent_closed_loop(shipped, name):
     ratio_db = 10 * np.log10(np.sum(np.abs(cl) ** 2, axis=0) / np.sum(np.abs(ol) ** 2, axis=0))
     # the reported worst value is the dense grid's maximum (refined: never below it, barely above)
     assert ev.amplification_band_hz == (0.5, 500.0)
-    assert ratio_db.max() - 1e-6 <= ev.worst_amplification_db <= ratio_db.max() + 0.05, \
+    assert ratio_db.max() - ATOL_DB <= ev.worst_amplification_db <= ratio_db.max() + 0.05, \
         f"{name}: reported {ev.worst_amplification_db:.4f} dB, independent grid {ratio_db.max():.4f} dB"
     k = int(np.argmax(ratio_db))
-    assert ev.worst_amplification_hz == pytest.approx(F_WIDE[k], rel=0.01)
+    assert ev.worst_amplification_hz == pytest.approx(F_WIDE[k], rel=F_STEP)  # the refined peak is within a step
     # and the reported curve is the same function at its own frequencies
     ol2, cl2 = _loop_by_frequency_response(plant, res.controller, ev.amplification_f_hz, FORCES)
     indep = 10 * np.log10(np.sum(np.abs(cl2) ** 2, axis=0) / np.sum(np.abs(ol2) ** 2, axis=0))
-    assert np.max(np.abs(indep - ev.amplification_db)) < 1e-6
+    assert np.max(np.abs(indep - ev.amplification_db)) < ATOL_DB
 
 
 @pytest.mark.timeout(600)
@@ -92,7 +100,7 @@ def test_shipped_designs_meet_the_actuator_limits_from_half_a_hertz_to_500(shipp
     res, ev = shipped[name]
     design = load_design(_design_path(name))
     lim = actuator_limits(design.system())[0]
-    assert lim.stroke_m == pytest.approx(1e-3)  # the 1 mm stroke limit of ACTIVE_MOUNT_D
+    assert lim.stroke_m == pytest.approx(STROKE_LIMIT_M)
     _, cl = _loop_by_frequency_response(design.plant(), res.controller, F_WIDE, [lim.stroke_output,
                                                                                  lim.pressure_output])
     stroke, pressure = np.abs(cl[0]) * T0, np.abs(cl[1]) * T0
@@ -113,7 +121,7 @@ def test_band_reduction_and_bounds_are_the_judging_definitions(shipped, name):
     f = np.linspace(*band, 801)
     ol, cl = _loop_by_frequency_response(plant, res.controller, f, FORCES)
     red = 10 * np.log10(np.sum(np.abs(ol) ** 2) / np.sum(np.abs(cl) ** 2))
-    assert ev.band_reduction_db[band] == pytest.approx(red, abs=1e-6)
+    assert ev.band_reduction_db[band] == pytest.approx(red, abs=ATOL_DB)
     # the least-squares bound with a stroke cap: u* = -(Gu^H GT)/(Gu^H Gu) T0, radially projected
     s = 2j * np.pi * f
     P = np.asarray(plant(s))
@@ -129,10 +137,10 @@ def test_band_reduction_and_bounds_are_the_judging_definitions(shipped, name):
     bd = ev.bounds[band]
     own = bd["own_stroke_m"]["engine_u"]
     assert own == pytest.approx(ev.peak_stroke_m["engine_u"])
-    assert bd["own_stroke_db"] == pytest.approx(bound(own), abs=1e-6)
-    assert bd["limit_db"] == pytest.approx(bound(1e-3), abs=1e-6)
-    assert bd["unconstrained_db"] == pytest.approx(bound(None), abs=1e-6)
-    assert bd["gap_own_db"] == pytest.approx(bd["own_stroke_db"] - red, abs=1e-6)
+    assert bd["own_stroke_db"] == pytest.approx(bound(own), abs=ATOL_DB)
+    assert bd["limit_db"] == pytest.approx(bound(STROKE_LIMIT_M), abs=ATOL_DB)
+    assert bd["unconstrained_db"] == pytest.approx(bound(None), abs=ATOL_DB)
+    assert bd["gap_own_db"] == pytest.approx(bd["own_stroke_db"] - red, abs=ATOL_DB)
     # a controller cannot beat the per-frequency optimum with the same stroke
     assert red < bd["own_stroke_db"]
 
@@ -141,7 +149,7 @@ def test_evaluation_follows_the_result_protocol(shipped):
     res, ev = shipped["h2_2dof"]
     d = json.loads(json.dumps(ev.to_dict(), allow_nan=False))
     assert d["amplification"]["band_hz"] == [0.5, 500.0] and d["violations"] == []
-    assert d["actuators"]["engine_u"]["stroke_limit_m"] == pytest.approx(1e-3)
+    assert d["actuators"]["engine_u"]["stroke_limit_m"] == pytest.approx(STROKE_LIMIT_M)
     assert d["actuators"]["engine_u"]["cavitation_margin_pa"] > 0
     assert set(d["bounds"]["15-50 Hz"]) >= {"own_stroke_db", "limit_db", "gap_own_db", "gap_limit_db"}
     text = str(ev)
@@ -164,7 +172,9 @@ def test_controllers_are_named_after_the_signals_they_measure_and_drive(shipped,
                               check_unused=False)
     ours = close_loop(plant, K, inputs=["T"], outputs=FORCES)
     s = 2j * np.pi * np.array([3.0, 17.0, 35.0, 120.0])
-    assert np.allclose(np.asarray(ic(s)), np.asarray(ours(s)), rtol=1e-8, atol=0)
+    # two realizations of one loop, each solving (sI - A) x = B: round-off up to ~eps cond(sI - A) (~1e8)
+    cond = max(np.linalg.cond(si * np.eye(ours.nstates) - ours.A) for si in s)
+    assert np.allclose(np.asarray(ic(s)), np.asarray(ours(s)), rtol=100 * np.finfo(float).eps * cond, atol=0)
 
 
 @pytest.mark.timeout(600)
@@ -198,6 +208,8 @@ def test_lqg_is_the_h2_optimum_of_the_same_problem():
     # differs from the shipped H2 design in its stroke cost only, and so does its controller
     gp = load_design(_design_path("h2")).generalized_plant()
     a, b = lqg(gp).achieved_norm, syn.h2(gp, method="riccati").achieved_norm
+    # one optimum by two routes: the norm is stationary there, so as accurate as the Lyapunov solve that
+    # evaluates it (~eps cond, cond <= 1e8 here); another controller is > 1e-3 off
     assert abs(a - b) <= 1e-6 * b
     d_lqg, d_h2 = load_design(_design_path("lqg")), load_design(_design_path("h2"))
     assert d_lqg.signals == d_h2.signals and d_lqg.noise.keys() == d_h2.noise.keys()
@@ -237,10 +249,13 @@ def test_the_waterbed_of_pure_feedback_is_bodes_sensitivity_integral():
     G = plant[plant.output_labels.index("engine_Fr"), plant.input_labels.index("engine_u")]
     assert syn.is_stable(G)
     D_yu = float(np.asarray(G.D)[0, 0])
-    assert D_yu == pytest.approx(109561.0, rel=1e-3)  # the actuator's direct push on the sensor, N/m
+    # the actuator's direct push on the sensor, A_r A_A / C_1 = 109561 N/m: a closed form, round-off only
+    assert D_yu == pytest.approx(109561.0, rel=RTOL_EXACT)
     w = np.concatenate([[0.0], np.geomspace(1e-2, 1e7, 200001)])
     S = 1.0 / (1.0 - np.asarray(K(1j * w)).ravel() * np.asarray(G(1j * w)).ravel())
     integral = np.trapezoid(np.log(np.abs(S)), w)
     expected = np.pi / 2 * float((np.asarray(K.C) @ np.asarray(K.B))[0, 0]) * D_yu
     assert expected > 0  # net amplification: the waterbed
+    # the trapezoid on 22000 points a decade is exact to <1e-8; the tail above 1e7 rad/s (ln|S| ~ c/w^2) is
+    # 1.4e-4 of the integral
     assert integral == pytest.approx(expected, rel=2e-3), f"{integral:.5g} against {expected:.5g} rad/s"
