@@ -11,6 +11,13 @@ from _synthesis_problems import dgkf_scalar
 
 from activemount.synthesis import generalized_plant, h2, h2_norm, lqg
 from activemount.synthesis.examples import mass_spring_damper, two_mount_bar
+from activemount.synthesis.lmi import DEFAULT_BACKOFF
+
+#: The LMI controller is reconstructed at the optimal level times (1 + DEFAULT_BACKOFF = 1e-3), and that level
+#: is accurate to ~sqrt(Clarabel's 1e-8 gap) = 1e-4 on a degenerate SDP (Sturm 2000): 2e-3 above covers both.
+RTOL_LMI = 2 * DEFAULT_BACKOFF
+#: Riccati optima by one route (solve, closed-loop Gramian): the norm's round-off, ~eps cond of the Lyapunov solve.
+RTOL_RICCATI = 1e-9
 
 
 @pytest.mark.parametrize("method", ["riccati", "lmi"])
@@ -19,7 +26,8 @@ def test_dgkf_scalar_h2_optimum(a, method):
     # ||T||_2 = sqrt(X2 + X2^3), X2 = a + sqrt(a^2 + 1): _synthesis_problems.dgkf_scalar (DGKF 1989).
     P, _, h2_opt = dgkf_scalar(a)
     res = h2(P, 1, 1, method=method)
-    assert h2_opt * (1 - 1e-9) <= res.achieved_norm <= h2_opt * (1.005 if method == "lmi" else 1 + 1e-9)
+    rtol = RTOL_LMI if method == "lmi" else RTOL_RICCATI
+    assert h2_opt * (1 - RTOL_RICCATI) <= res.achieved_norm <= h2_opt * (1 + rtol)
 
 
 def _msd_lqg_problem():
@@ -50,6 +58,8 @@ def test_lqg_gains_equal_an_independent_scipy_riccati_solution(make):
     W, V, S = B1 @ B1.T, D21 @ D21.T, B1 @ D21.T
     Y = scipy.linalg.solve_continuous_are(A.T, C2.T, W, V, s=S)
     L = (Y @ C2.T + S) @ np.linalg.inv(V)
+    # scipy solves the unscaled AREs: accurate to ~eps ||H|| / min|lambda(H)| of the Hamiltonian, <= 2e9 for the
+    # filter (1 um noise: V = 1e-12), i.e. 4e-7; a wrong gain formula is O(1) off
     assert np.allclose(res.info["lqr_gain"], F, rtol=1e-6, atol=1e-9 * np.abs(F).max())
     assert np.allclose(res.info["kalman_gain"], L, rtol=1e-6, atol=1e-9 * np.abs(L).max())
     # The LQG cost from the Riccati solutions equals the achieved closed-loop H2 norm.
@@ -69,7 +79,7 @@ def test_lqg_is_the_h2_optimum(make):
 def test_h2_riccati_and_lmi_agree_on_the_msd():
     gp = _msd_lqg_problem()
     a, b = h2(gp, method="riccati").achieved_norm, h2(gp, method="lmi").achieved_norm
-    assert a <= b * (1 + 1e-9) and b <= a * 1.005
+    assert a <= b * (1 + RTOL_RICCATI) and b <= a * (1 + RTOL_LMI)
 
 
 def test_h2_norm_gramian_equals_the_frequency_integral():
@@ -86,8 +96,10 @@ def test_h2_norm_gramian_equals_the_frequency_integral():
     brk = np.arctan(np.sort(np.abs(np.linalg.eigvals(cl.A))) / c)
     total = scipy.integrate.quad(lambda t: integrand(c * np.tan(t)) * c / np.cos(t) ** 2, 0.0, np.pi / 2,
                                  points=brk, limit=500, epsrel=1e-11, epsabs=0.0)[0]
-    assert h2_norm(cl) == pytest.approx(np.sqrt(total / np.pi), rel=1e-6)
+    # quad asked for 1e-11 on ||G||^2; the Gramian is good to ~eps ||A|| / min|Re lambda| (1.5e3): 1e-9 covers both
+    assert h2_norm(cl) == pytest.approx(np.sqrt(total / np.pi), rel=RTOL_RICCATI)
     _, det = h2_norm(cl, return_details=True)
+    # two Lyapunov solves, each to ~eps ||A|| / min|Re lambda| = 3e-13: 1e-8 is far above, a wrong B or C is O(1)
     assert det["controllability"] == pytest.approx(det["observability"], rel=1e-8)
 
 

@@ -11,6 +11,8 @@ from activemount.system import Mount, MountingSystem, Powertrain
 
 from helpers import REPO, SYSTEMS, symmetric_system
 
+EPS = np.finfo(float).eps
+
 
 def freqs_2x2(K, M):
     return np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real)) / (2 * np.pi)
@@ -50,9 +52,11 @@ def test_matrices_symmetric_definite(path):
     s = am.load_system(path)
     M, K, C = s.matrices()
     for name, X in (("M", M), ("K", K), ("C", C)):
+        # sums of G^T k G products: any asymmetry is round-off, ~n eps ||X|| (n ~ 10 terms)
         assert np.linalg.norm(X - X.T) <= 1e-12 * np.linalg.norm(X), name
     assert np.linalg.eigvalsh(M).min() > 0
     ev = np.linalg.eigvalsh(K)
+    # eigvalsh is backward stable: eigenvalues to ~n eps ||K||, so a semidefinite K has none below that
     assert ev.min() >= -1e-12 * ev.max()
 
 
@@ -72,14 +76,22 @@ def test_rotation_invariance(path, seed):
     s = am.load_system(path)
     Q = Rotation.random(random_state=seed).as_matrix()
     r = _rotated(s, Q)
-    np.testing.assert_allclose(r.modes("real").natural_frequency_hz, s.modes("real").natural_frequency_hz, rtol=1e-9)
-    np.testing.assert_allclose(np.abs(r.modes().eigenvalues), np.abs(s.modes().eigenvalues), rtol=1e-8)
-    np.testing.assert_allclose(r.tra_direction, Q @ s.tra_direction, atol=1e-12)
+    f = s.modes("real").natural_frequency_hz
+    # symmetric-definite problem: w^2 to ~eps w_max^2, relative eps (f_max / f_min)^2 at the lowest mode (x100)
+    np.testing.assert_allclose(r.modes("real").natural_frequency_hz, f, rtol=100 * EPS * (f.max() / f.min()) ** 2)
+    # non-normal state matrix: eigenvalues to ~eps ||A|| cond(V) (Bauer-Fike), relative to the smallest (x10)
+    lam, V = np.linalg.eig(s.plant().A)
+    rtol = 10 * EPS * np.linalg.norm(s.plant().A, 2) * np.linalg.cond(V) / np.abs(lam).min()
+    np.testing.assert_allclose(np.abs(r.modes().eigenvalues), np.abs(s.modes().eigenvalues), rtol=rtol)
+    # a 3x3 solve, normalised: ~eps cond(I) (x100)
+    atol = 100 * EPS * np.linalg.cond(s.powertrain.inertia)
+    np.testing.assert_allclose(r.tra_direction, Q @ s.tra_direction, atol=atol)
 
 
 def test_tra_closed_form():
     pt = Powertrain(mass=1.0, inertia=np.diag([2.0, 3.0, 4.0]), crank_axis=[1.0, 1.0, 0.0])
     a = np.array([1 / 2.0, 1 / 3.0, 0.0])
+    # a diagonal solve and a normalisation: a few roundings (~5 eps); the zero stays exact
     np.testing.assert_allclose(pt.tra_direction, a / np.linalg.norm(a), rtol=1e-14)
 
 
@@ -117,4 +129,6 @@ def test_constant_table_equals_voigt_complex_modes():
     s_tab = MountingSystem(powertrain=base.powertrain, mounts=mounts)
     lam_tab = s_tab.modes().eigenvalues
     lam_ss = symmetric_system(c=(200.0, 300.0, 600.0)).modes().eigenvalues
+    # Newton stops at a step of 1e-13 |lambda| (quadratic: the error is below it); the state-space eigenvalues
+    # are good to ~eps ||A|| cond(V) / |lambda| (4e-11 here, Bauer-Fike); 1e-9 is above both
     np.testing.assert_allclose(lam_tab, lam_ss, rtol=1e-9)
