@@ -10,10 +10,20 @@ from activemount.errors import ParameterError
 from activemount.synthesis import as_generalized_plant, generalized_plant
 from activemount.synthesis.examples import hydraulic_mass, mass_spring_damper, two_mount_bar
 
+EPS = np.finfo(float).eps
+#: Loops of a well-conditioned 4-state system (cond(sI - A) <= 14, |1 - K P| >= 1): round-off ~eps cond, x300.
+RTOL_LOOP = 1e-12
+
 
 def _fr(sys, w):
     H = np.asarray(sys(1j * np.asarray(w)))
     return H.reshape(sys.noutputs, sys.ninputs, -1)
+
+
+def _max_cond(sys, w):
+    """Largest condition number of ``j w I - A`` over ``w``: what an FRF evaluation's round-off is amplified by."""
+    A = np.asarray(sys.A)
+    return max(np.linalg.cond(1j * wk * np.eye(A.shape[0]) - A) for wk in w)
 
 
 def test_signals_weights_noise_and_effort_are_placed():
@@ -29,14 +39,17 @@ def test_signals_weights_noise_and_effort_are_placed():
     Gf = _fr(G, w)
     iF, ix = list(G.output_labels).index("F_T"), list(G.output_labels).index("x")
     wf = _fr(Wf, w)[0, 0]
+    # the weighted plant's FRF against the product of FRFs: round-off up to eps cond(jwI - A) (3e6 here); atol=0,
+    # since np.allclose's default atol 1e-8 exceeds the smallest responses (3e-8)
+    rtol = EPS * _max_cond(gp.physical, w)
     # z_F = Wf * F_T, with F_T driven by 100 * w_F and by u.
-    assert np.allclose(P[0, 0], wf * Gf[iF, 0] * 100.0, rtol=1e-10)
-    assert np.allclose(P[0, 2], wf * Gf[iF, 1], rtol=1e-10)
+    assert np.allclose(P[0, 0], wf * Gf[iF, 0] * 100.0, rtol=rtol, atol=0)
+    assert np.allclose(P[0, 2], wf * Gf[iF, 1], rtol=rtol, atol=0)
     # Effort output: 5e-3 * u, no dependence on w.
     assert np.allclose(P[1, 2], 5e-3) and np.allclose(P[1, :2], 0.0)
     # Measurement: x + 1e-6 * n.
-    assert np.allclose(P[2, 0], 100.0 * Gf[ix, 0], rtol=1e-10)
-    assert np.allclose(P[2, 1], 1e-6) and np.allclose(P[2, 2], Gf[ix, 1], rtol=1e-10)
+    assert np.allclose(P[2, 0], 100.0 * Gf[ix, 0], rtol=rtol, atol=0)
+    assert np.allclose(P[2, 1], 1e-6, rtol=RTOL_LOOP, atol=0) and np.allclose(P[2, 2], Gf[ix, 1], rtol=rtol, atol=0)
 
 
 def test_scaling_keeps_w_to_z_and_rescales_u_and_y():
@@ -45,10 +58,15 @@ def test_scaling_keeps_w_to_z_and_rescales_u_and_y():
     w = np.geomspace(0.5, 5e3, 40)
     Ps, Pp = _fr(gp.P, w), _fr(gp.physical, w)
     nw, nz = len(gp.w), len(gp.z)
-    assert np.allclose(Ps[:nz, :nw], Pp[:nz, :nw], rtol=1e-7)
+    # the raw-SI realization has cond(jwI - A) up to 1e17 (the scaled one ~1e2), so its FRF is trusted relative
+    # to each block's peak only (dynamic range 3e5); 1e-7 of the peak catches a wrong scale factor
+    def close(a, b):
+        return np.allclose(a, b, rtol=1e-7, atol=1e-7 * np.abs(b).max())
+
+    assert close(Ps[:nz, :nw], Pp[:nz, :nw])
     Su, Sy = gp.u_scale[0], gp.y_scale[0]
-    assert np.allclose(Ps[:nz, nw:], Pp[:nz, nw:] * Su, rtol=1e-7)
-    assert np.allclose(Ps[nz:, :nw], Pp[nz:, :nw] / Sy, rtol=1e-7)
+    assert close(Ps[:nz, nw:], Pp[:nz, nw:] * Su)
+    assert close(Ps[nz:, :nw], Pp[nz:, :nw] / Sy)
     c = gp.condition_numbers()
     assert c["physical"] > 1e15 and c["scaled"] < 1e3
 
@@ -62,6 +80,7 @@ def test_unscale_controller_round_trip():
                    inputs=gp.y, outputs=gp.u)
     K2 = gp.unscale_controller(gp.scale_controller(K))
     w = np.geomspace(1, 100, 5)
+    # the scales are powers of two (exact) and jwI + 10 I has cond 1: round-off of a few operations
     assert np.allclose(_fr(K2, w), _fr(K, w), rtol=1e-12)
     assert list(K2.input_labels) == ["front_d", "rear_d"]
 
@@ -107,7 +126,7 @@ def test_a_measured_reference_is_the_exogenous_input_plus_its_noise():
     ix = list(G.output_labels).index("x")
     iy = len(gp.z)  # first measurement row
     assert np.allclose(P[iy, 0], 100.0) and np.allclose(P[iy, 1], 0.5) and np.allclose(P[iy, 2:], 0.0)
-    assert np.allclose(P[iy + 1, 0], 100.0 * _fr(G, w)[ix, 0], rtol=1e-10)
+    assert np.allclose(P[iy + 1, 0], 100.0 * _fr(G, w)[ix, 0], rtol=EPS * _max_cond(gp.physical, w), atol=0)
     # the scaled problem keeps w -> z and makes the reference row of unit size
     Ps = _fr(gp.P, w)
     assert np.allclose(Ps[iy, 0], 100.0 / gp.y_scale[0])
@@ -134,14 +153,15 @@ def test_close_loop_by_names_is_the_feedback_loop_even_through_both_feedthroughs
     u = Kf * Pf[0, 0] / (1 - Kf * Pf[0, 1])
     assert np.allclose(Pyu_cl, Pf[0, 1] / (1 - Kf * Pf[0, 1]))
     H = np.asarray(cl(s))[:, 0, :]
-    assert np.allclose(H[2], u, rtol=1e-10)
-    assert np.allclose(H[1], Pf[0, 0] + Pf[0, 1] * u, rtol=1e-10)
-    assert np.allclose(H[0], Pf[1, 0] + Pf[1, 1] * u, rtol=1e-10)
+    # atol=0: every entry here is >= 0.03, no zero for an absolute floor to cover
+    assert np.allclose(H[2], u, rtol=RTOL_LOOP, atol=0)
+    assert np.allclose(H[1], Pf[0, 0] + Pf[0, 1] * u, rtol=RTOL_LOOP, atol=0)
+    assert np.allclose(H[0], Pf[1, 0] + Pf[1, 1] * u, rtol=RTOL_LOOP, atol=0)
     # a strictly proper controller with a measured reference: interconnect agrees by names
     K2 = control.ss([[-3.0]], [[1.0, 2.0]], [[0.7]], [[0.0, 0.0]], inputs=["T", "y"], outputs=["u"])
     ic = control.interconnect([P, K2], inplist=["T"], outlist=["F", "u"], inputs=["T"], outputs=["F", "u"])
     assert np.allclose(np.asarray(ic(s)), np.asarray(close_loop(P, K2, inputs=["T"], outputs=["F", "u"])(s)),
-                       rtol=1e-10)
+                       rtol=RTOL_LOOP, atol=0)
 
 
 def test_close_loop_names_what_does_not_fit():
