@@ -61,7 +61,10 @@ def test_run_design_matches_the_api(tmp_path, objective, method):
                            weights={"F_d": 100.0, "F_T": 1e-2 / (s / (2 * np.pi * 95.5) + 1), "u:F_a": 5e-3},
                            noise={"x": 1e-6})
     ref = {"hinf": lambda: hinf(gp, method=method), "h2": lambda: h2(gp, method=method), "lqg": lambda: lqg(gp)}
-    assert res.achieved_norm == pytest.approx(ref[objective]().achieved_norm, rel=1e-6)
+    # the file's weights equal the API's to round-off: a Riccati route repeats its solve (the H-inf norm is refined
+    # to 1e-10); an interior point moves by up to its accuracy, ~sqrt(Clarabel's 1e-8 gap) = 1e-4 (Sturm 2000)
+    rel = 1e-4 if method == "lmi" else 1e-6
+    assert res.achieved_norm == pytest.approx(ref[objective]().achieved_norm, rel=rel)
 
 
 def test_weight_spec_is_the_documented_transfer_function():
@@ -70,6 +73,7 @@ def test_weight_spec_is_the_documented_transfer_function():
     s = 2j * np.pi * f
     wn = 2 * np.pi * 50.0
     expect = 2.0 * (1 + s / (2 * np.pi * 10)) / ((1 + s / (2 * np.pi * 100)) * (s**2 / wn**2 + s / wn + 1))
+    # a rational function of degree 3 evaluated two ways, little cancellation at these frequencies: ~1e2 eps
     assert np.allclose(np.asarray(W(s)).ravel(), expect, rtol=1e-12)
     assert weight_from_spec(3.0) == 3.0
 
@@ -121,6 +125,7 @@ def test_high_pass_weight_spec_is_the_documented_transfer_function():
     s = 2j * np.pi * f
     wc = 2 * np.pi * 20.0
     expect = 2e-2 * s**2 / (s**2 + 2 * 0.5 * wc * s + wc**2) + 1e-3
+    # a second-order rational function evaluated two ways: ~1e2 eps
     assert np.allclose(np.asarray(W(s)).ravel(), expect, rtol=1e-12)
     # the limits: the floor at 0 Hz, gain + floor far above the corner, 40 dB per decade in between
     assert abs(expect[0]) == pytest.approx(1e-3) and abs(expect[-1]) == pytest.approx(2.1e-2, rel=1e-6)
@@ -150,6 +155,8 @@ def test_cli_json_and_png(tmp_path, capsys):
     assert main(["design", str(p), "--json", "--png", str(png)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["method"] == "lmi" and out["stable"] is True
+    # the LMI certifies its level to Clarabel's feasibility tolerance (1e-8 of the data's scale); the H-inf norm
+    # is refined to 1e-10: 1e-5 is far above both
     assert out["achieved_norm"] <= out["claimed_norm"] * (1 + 1e-5)
     assert "5-50 Hz" in out["evaluation"]["reduction_db"]["F_T"]
     assert png.stat().st_size > 10_000
@@ -206,6 +213,7 @@ def test_cli_reports_the_judging_figures_of_a_shipped_design(capsys):
     bd = ev["bounds"]["15-50 Hz"]
     assert bd["gap_own_db"] == pytest.approx(bd["own_stroke_db"] - ev["band_reduction_db"]["15-50 Hz"])
     act = ev["actuators"]["engine_u"]
+    # the 1 mm stroke limit of ACTIVE_MOUNT_D: a parameter read back (approx's default rel 1e-6)
     assert act["peak_stroke_m"] <= act["stroke_limit_m"] == pytest.approx(1e-3) and act["cavitation_margin_pa"] > 0
     assert ev["violations"] == []
     assert main(["design", str(REPO / "designs" / "powertrain_lqg.toml")]) == 0

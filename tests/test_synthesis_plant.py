@@ -11,7 +11,7 @@ from activemount.synthesis import as_generalized_plant, generalized_plant
 from activemount.synthesis.examples import hydraulic_mass, mass_spring_damper, two_mount_bar
 
 EPS = np.finfo(float).eps
-#: Loops of a well-conditioned 4-state system (cond(sI - A) <= 14, |1 - K P| >= 1): round-off ~eps cond, x300.
+#: Well-conditioned FRFs (4-state loops: cond(sI - A) <= 14, |1 - K P| >= 1; a constant feedthrough): ~eps cond, x300.
 RTOL_LOOP = 1e-12
 
 

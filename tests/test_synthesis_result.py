@@ -11,6 +11,8 @@ import pytest
 from activemount.synthesis import generalized_plant, hinf, lqg
 from activemount.synthesis.examples import mass_spring_damper
 
+from helpers import RTOL_EXACT
+
 
 @pytest.fixture(scope="module")
 def msd_hinf():
@@ -28,8 +30,10 @@ def test_open_loop_spectrum_is_the_passive_transmissibility(msd_hinf):
     ev = msd_hinf.evaluate(f_hz=f, outputs=["F_T", "x"])
     w = 2 * np.pi * f
     T = (k + 1j * w * c) / (k - m * w**2 + 1j * w * c)
-    assert np.allclose(ev.open_loop[0, 0], T, rtol=1e-9)
-    assert np.allclose(ev.open_loop[1, 0], 1 / (k - m * w**2 + 1j * w * c), rtol=1e-9)
+    # a 2-state FRF against its closed form: round-off ~eps cond(jwI - A) (5e4 here: 1e-11), x100; atol=0, since
+    # np.allclose's default 1e-8 m/N would hide x / F_d (2e-8 to 4e-5 m/N)
+    assert np.allclose(ev.open_loop[0, 0], T, rtol=RTOL_EXACT, atol=0)
+    assert np.allclose(ev.open_loop[1, 0], 1 / (k - m * w**2 + 1j * w * c), rtol=RTOL_EXACT, atol=0)
 
 
 def test_closed_loop_spectrum_matches_the_weighted_closed_loop(msd_hinf):
@@ -40,6 +44,7 @@ def test_closed_loop_spectrum_matches_the_weighted_closed_loop(msd_hinf):
     ev = msd_hinf.evaluate(f_hz=f, outputs=["F_T"])
     H = np.asarray(msd_hinf.closed_loop(1j * w))
     WF = 1e-2 / (1j * w / 600.0 + 1)
+    # the physical loop's realization (unscaled msd and weight) has cond(jwI - A) up to 3e6: ~100 eps x 3e6 = 7e-8
     assert np.allclose(ev.closed_loop[0, 0], H[0, 0] / WF / 100.0, rtol=1e-7)
     assert np.allclose(ev.actuator[0, 0], H[1, 0] / 5e-3 / 100.0, rtol=1e-7)
 
