@@ -9,6 +9,7 @@ import activemount as am
 from activemount.errors import SystemFileError
 from activemount.io import element_from_spec
 from activemount.mounts import MOUNT_D, TabulatedElement, VoigtElement
+from activemount.mounts.rational import DEFAULT_TOLERANCE
 
 from helpers import GOOD, symmetric_system
 
@@ -31,6 +32,7 @@ def test_tabulated_file_element_reads_the_table(tmp_path):
     assert isinstance(el, TabulatedElement)
     # at table points the rates are the file's; K = k + j omega c
     f = np.array([0.0, 100.0, 500.0])
+    # table values read back and k + j w c formed: a few roundings
     np.testing.assert_allclose(el.dynamic_stiffness(f), [3e5, 3.3e5 + 2j * np.pi * 100 * 550,
                                                          3.6e5 + 2j * np.pi * 500 * 500], rtol=1e-12)
 
@@ -47,7 +49,11 @@ def test_tabulated_system_by_direct_inversion_equals_its_voigt_twin(tmp_path):
     f = np.geomspace(1, 200, 50)
     a = np.asarray(s.frf(f, outputs=["z", "b_Fr"], method="direct").frdata)
     b = np.asarray(twin.frf(f, outputs=["z", "b_Fr"], method="statespace").frdata)
-    np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-12 * np.abs(b).max())
+    # the state space's round-off is up to eps cond(jwI - A) (~1e6: 2e-10) relative to the peak: that is the floor
+    # for entries zero by symmetry (1e-12 of the peak); 1e-8 (50 x) elsewhere
+    A = twin.plant().A
+    cond = max(np.linalg.cond(2j * np.pi * fk * np.eye(A.shape[0]) - A) for fk in f)
+    np.testing.assert_allclose(a, b, rtol=1e-8, atol=np.finfo(float).eps * cond * np.abs(b).max())
 
 
 @pytest.mark.parametrize("table, match", [
@@ -120,7 +126,8 @@ def test_measured_element_enters_the_plant_and_the_modes(tmp_path):
     el = s.mounts[1].elements[2]
     assert isinstance(el, RationalElement)
     f = np.geomspace(1, 200, 120)
-    np.testing.assert_allclose(el.dynamic_stiffness(f), 1.1 * _fractional_rubber(f), rtol=0.01)
+    # the fit stops at an RMS relative error of DEFAULT_TOLERANCE (0.2 %): pointwise within 5 x that
+    np.testing.assert_allclose(el.dynamic_stiffness(f), 1.1 * _fractional_rubber(f), rtol=5 * DEFAULT_TOLERANCE)
     P = s.plant()
     assert P.nstates == 12 + el.order
     # the plant (state space) and direct inversion with the element's K(f) agree
@@ -135,7 +142,8 @@ def test_measured_element_enters_the_plant_and_the_modes(tmp_path):
 def test_measured_element_picks_one_amplitude_and_is_cached(tmp_path):
     p = _measured_system(tmp_path, amplitudes=(0.5, 2.0), key='data = "meas.csv"\namplitude_mm = 2.0')
     el = am.load_system(p).mounts[1].elements[2]
-    np.testing.assert_allclose(el.dynamic_stiffness(10.0), 1.2 * _fractional_rubber(10.0), rtol=0.01)
+    # the rational fit's RMS relative error DEFAULT_TOLERANCE (0.2 %), pointwise within 5 x that
+    np.testing.assert_allclose(el.dynamic_stiffness(10.0), 1.2 * _fractional_rubber(10.0), rtol=5 * DEFAULT_TOLERANCE)
     assert am.load_system(p).mounts[1].elements[2] is el  # same file version: fitted once
 
 

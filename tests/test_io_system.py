@@ -127,7 +127,10 @@ def test_written_system_reads_back_as_the_same_system(tmp_path, name):
     np.testing.assert_array_equal(s.frf(f, method="direct").frdata, r.frf(f, method="direct").frdata)
     if not s.frf_bases:
         np.testing.assert_array_equal(s.modes().eigenvalues, r.modes().eigenvalues)
-        np.testing.assert_allclose(s.frf(f).frdata, r.frf(f).frdata, rtol=1e-12, atol=0)
+        # the same matrices (bitwise, above): the same arithmetic, up to a BLAS's reordering (round-off relative
+        # to the peak, which also floors the entries zero by symmetry, down to 1e-20 of the peak)
+        H = np.asarray(r.frf(f).frdata)
+        np.testing.assert_allclose(s.frf(f).frdata, H, rtol=1e-12, atol=1e-12 * np.abs(H).max())
 
 
 def test_written_preset_tables_name_the_preset_and_the_changed_parameters(tmp_path):

@@ -16,6 +16,7 @@ def system():
 def test_nominal_value_reproduces_the_system(system):
     x0 = system.mounts[0].position[0]
     r = parametric_modes(system, "engine", "position.x", [x0])
+    # the nominal value rebuilds the same system: the same arithmetic; 1e-12 allows a reordered sum
     np.testing.assert_allclose(r.natural_frequency_hz[0], system.modes().natural_frequency_hz, rtol=1e-12)
 
 
@@ -27,6 +28,7 @@ def test_isotropic_mount_orientation_changes_nothing():
               Mount.voigt("c", [0.0, -0.3, -0.1], [1e5, 1e5, 2e5], [100.0] * 3)]
     s = MountingSystem(powertrain=pt, mounts=mounts)
     r = parametric_modes(s, "iso", "orientation.y", np.linspace(-60, 60, 7))
+    # R k I R^T = k I to ~eps k; the eigenvalues move by <= eps ||A|| cond(V) / min|lambda| = 3.5e-11 (Bauer-Fike)
     np.testing.assert_allclose(r.natural_frequency_hz, np.tile(r.natural_frequency_hz[3], (7, 1)), rtol=1e-10)
 
 
