@@ -25,12 +25,10 @@ from activemount.system import frf as frf_module
 
 from helpers import SYSTEMS, frf_rel_err
 
-#: Stated accuracy of the modal FRF against the direct evaluation, relative to each pair's peak
-#: (measured 4e-13 on transverse_4mount, 5e-12 on the active powertrain).
-RTOL_MODAL = 1e-10
-#: With a piezo stack mount the direct evaluation itself moves by 3e-9 when the plant's states are
-#: rescaled (a diagonal similarity): the modal form is held to that, and to 1e-9 against the direct
-#: solve of the balanced plant (measured 2.5e-10).
+#: Modal FRF against the one-solve reference, relative to each pair's peak: the modal sum loses ~eps cond(V)
+#: (<= 1.6e3: 4e-13), the reference ~eps cond(jwI - A) (<= 1.7e6 on the shipped systems: 4e-10).
+RTOL_MODAL = 1e-9
+#: With a piezo stack mount cond(jwI - A) reaches 5e7: the reference's round-off is ~eps x 5e7 = 1e-8.
 RTOL_PIEZO = 1e-8
 F = np.geomspace(0.2, 1000.0, 400)
 
@@ -70,6 +68,7 @@ def test_piezo_modal_equals_balanced_direct_solve():
     X = np.linalg.solve(s[:, None, None] * np.eye(A.shape[0]) - Ab,
                         np.broadcast_to((B / sc[:, None]).astype(complex), (s.size,) + B.shape))
     ref = np.einsum("pk,fkm->pmf", C * sc[None, :], X) + D[:, :, None]
+    # the balanced plant's jwI - A has cond <= 6e4: its solve is good to ~1e-11, the modal sum to ~eps cond(V)
     assert frf_rel_err(system.frf(F, method="statespace").frdata, ref) <= 1e-9
 
 
@@ -97,6 +96,7 @@ def test_frequency_on_an_eigenvalue_is_evaluated_directly():
             for m in s.mounts]
     system = MountingSystem(s.powertrain, soft, name="free")
     lam = np.linalg.eigvals(np.asarray(system.plant().A))
+    # zero eigenvalues come out within ~eps ||A|| (||A|| = 34: 8e-15); the next is 6 rad/s
     assert np.sum(np.abs(lam) < 1e-9) == 6
     f = np.array([0.0, 1.0, 10.0])
     outs = ["x", "engine_Fp"]

@@ -80,6 +80,11 @@ def test_a_held_layout_passes():
     assert s.modes("real").natural_frequency_hz.min() > 1.0
 
 
+#: Axes and points are printed to 3 decimals: each component within 5e-4, a vector within sqrt(3) x 5e-4 = 8.7e-4;
+#: the printed direction's error on a lever of <= 0.5 m adds 4.4e-4 to a distance.
+PRINTED_TOL = 2e-3
+
+
 def _distance_to_axis(point, axis, through):
     d = np.asarray(point) - np.asarray(through)
     return float(np.linalg.norm(d - (d @ axis) * axis))
@@ -95,7 +100,7 @@ def test_rotations_of_a_single_mount_are_about_axes_through_it():
         m = re.match(r"free rotation about \[(.*)\] through \[(.*)\] m$", w)
         assert m, w
         axis, through = (np.array([float(v) for v in g.split(",")]) for g in m.groups())
-        assert _distance_to_axis(mount, axis / np.linalg.norm(axis), through) < 2e-3  # 3-decimal printing
+        assert _distance_to_axis(mount, axis / np.linalg.norm(axis), through) < PRINTED_TOL
 
 
 def test_collinear_mounts_leave_the_rotation_about_their_line():
@@ -104,9 +109,9 @@ def test_collinear_mounts_leave_the_rotation_about_their_line():
     (word,) = describe_free_directions(free_directions(s))
     axis = np.array([float(v) for v in re.search(r"about \[(.*?)\]", word).group(1).split(",")])
     line = (a - b) / np.linalg.norm(a - b)
-    assert abs(abs(axis @ line) - 1) < 2e-3
+    assert abs(abs(axis @ line) - 1) < PRINTED_TOL
     through = np.array([float(v) for v in re.search(r"through \[(.*?)\]", word).group(1).split(",")])
-    assert _distance_to_axis(a, line, through) < 2e-3
+    assert _distance_to_axis(a, line, through) < PRINTED_TOL
 
 
 def test_relative_tolerance_ignores_units_and_scale():

@@ -24,7 +24,9 @@ def test_round_trip_reproduces_complex_stiffness(tmp_path):
     path = write_stiffness_data(tmp_path / "k.csv", data, comment="two lines\nof provenance")
     back = read_stiffness_data(path)
     assert back.source == str(path) and back.amplitudes_mm.tolist() == [0.1, 1.0]
-    np.testing.assert_allclose(back.stiffness, data.stiffness, rtol=1e-9)
+    # 10 significant digits: |K| and the loss angle each within 5e-10 relative, the angle's share in K 5e-10 x
+    # phi (<= 0.96 rad): <= 1e-9 together; 2e-9 leaves room for the unit conversions' round-off
+    np.testing.assert_allclose(back.stiffness, data.stiffness, rtol=2e-9)
     np.testing.assert_allclose(back.frequency_hz, data.frequency_hz, rtol=1e-9)  # 10 significant digits
     # units of the file: N/mm and degrees
     f1, K1 = back.at(1.0)
