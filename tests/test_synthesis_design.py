@@ -191,7 +191,11 @@ def test_a_design_file_cannot_run_code(tmp_path, capsys):
     assert not sentinel.exists()
 
 
-def test_plant_factory_named_on_the_command_line(tmp_path, capsys):
+def test_plant_factory_named_on_the_command_line(tmp_path, capsys, monkeypatch):
+    import activemount.io.design as design_module
+
+    # --plant-factory registers in the module's registry: a copy, restored afterwards, keeps a second run clean
+    monkeypatch.setattr(design_module, "_FACTORIES", dict(design_module._FACTORIES))
     text = MSD_DESIGN.format(objective="h2", method="riccati").replace(
         'factory = "mass_spring_damper"', 'factory = "my_msd"')
     p = _write(tmp_path, text)
