@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .errors import NoRealModesError
 from .results import Result, json_safe
 from .system.assembly import STANDARD_GRAVITY
 from .system.geometry import AXIS_NAMES
@@ -377,19 +378,34 @@ def frequency_shift_notes(system, real, complex_, threshold=0.10):
     Returns
     -------
     list of Note
+        A mode whose real modes at its complex frequency do not exist (an
+        element's storage stiffness is negative there,
+        :class:`~activemount.errors.NoRealModesError`) gets a note saying it
+        was skipped and why (``values["skipped"]`` true).
     """
     notes = []
     fr, fc = real.natural_frequency_hz, complex_.natural_frequency_hz
     k0, _ = system.element_rates(None)
     for r in np.flatnonzero(np.abs(fc - fr) > threshold * np.maximum(fr, 1e-300)):
         f = float(fc[r])
-        again = float(system.modes("real", f_hz=f).natural_frequency_hz[r])
+        dof = complex_.dominant_dof[r]
+        try:
+            again = float(system.modes("real", f_hz=f).natural_frequency_hz[r])
+        except NoRealModesError as exc:
+            # an element's storage stiffness is negative at f: there are no real modes to compare with
+            notes.append(Note(topic="frequency shift", text=(
+                f"The frequency-shift note of mode {r + 1} ({dof}, {fr[r]:.1f} Hz with static rates, {f:.1f} Hz as a "
+                f"complex mode) was skipped at {f:.1f} Hz: the real modes with every element's rates taken at that "
+                f"frequency, which the note compares with, do not exist there ({exc}).  The complex modes above "
+                "are unaffected and are the ones to design to."),
+                values=dict(mode=r + 1, dominant_dof=dof, static_rates_hz=fr[r], complex_hz=f, skipped=True,
+                            reason=str(exc))))
+            continue
         k1, _ = system.element_rates(f)
         ratio = k1 / np.maximum(k0, 1e-300)
         e = int(np.argmax(np.abs(np.log(np.maximum(ratio, 1e-300)))))
         el = system.elements[e]
         name = system.element_names[e]
-        dof = complex_.dominant_dof[r]
         track = getattr(el, "track_resonance_hz", None)
         why = (f"above its inertia-track resonance at {track:.1f} Hz the fluid column no longer flows, so the "
                "mount is stiffer than its static rate says" if track is not None and f > track else

@@ -20,6 +20,7 @@ __all__ = [
     "PreconditionError",
     "SolverError",
     "SolverTimeoutError",
+    "NoRealModesError",
     "ActiveMountWarning",
     "ActiveMountDeprecationWarning",
     "ClampWarning",
@@ -101,6 +102,19 @@ class SolverError(ActiveMountError, RuntimeError):
 
 class SolverTimeoutError(SolverError, TimeoutError):
     """A numerical solver did not finish within its time bound."""
+
+
+class NoRealModesError(SolverError):
+    """A system has no real (undamped, constant-rate) modes at the frequency asked for.
+
+    An element's storage stiffness ``Re K(f)`` is negative there (a hydraulic
+    mount between its notch and its inertia-track resonance, for one), so the
+    constant-rate stiffness matrix is not positive semi-definite and ``K phi =
+    omega^2 M phi`` has an imaginary "frequency".  The message names the
+    frequency, each element (mount and axis) with a negative storage stiffness
+    and its value in N/m; the complex modes, which take each element's full
+    ``K(s)``, exist.
+    """
 
 
 class ActiveMountWarning(UserWarning):

@@ -62,7 +62,7 @@ from .validation import check
 
 __all__ = ["run_study", "StudyResult", "StudySettings", "Progress", "StudyOutputError", "designs_for",
            "design_problems", "default_design_specs", "DEFAULT_DESIGNS_RULE", "DEFAULT_STATIC_TORQUE_NM",
-           "DEFAULT_BAND_HZ", "DEFAULT_RPM", "DESIGN_CACHE_SIZE", "SCHEMA_PATH", "SCHEMA_VERSION"]
+           "DEFAULT_BAND_HZ", "DEFAULT_RPM", "DESIGN_CACHE_SIZE", "SCHEMA_PATH", "SCHEMA_VERSION", "STRICT_NOTES_ENV"]
 
 #: JSON schema of ``results.json``.
 SCHEMA_PATH = Path(__file__).resolve().parent / "data" / "study_results.schema.json"
@@ -781,6 +781,31 @@ def _controller_entries(designs, groups, same_content):
     return out
 
 
+#: Environment variable: when set (to anything but "" or "0"), a notes step that fails raises instead of
+#: being reported as skipped (for tests and debugging).
+STRICT_NOTES_ENV = "ACTIVEMOUNT_STRICT_NOTES"
+
+
+def _note_step(topic, fn, *args):
+    """The notes of one commentary step, or one note saying in words that the step failed and why.
+
+    A note explains what the tables show; it is never a result, so a note that cannot be computed must not
+    abort the study.  Only the package's own errors (:class:`~activemount.errors.ActiveMountError`: a solver
+    that fails, real modes that do not exist) are caught, and not at all when :data:`STRICT_NOTES_ENV` is set:
+    any other exception is a bug and surfaces.
+    """
+    from .assessment import Note
+
+    try:
+        return list(fn(*args))
+    except ActiveMountError as exc:
+        if os.environ.get(STRICT_NOTES_ENV, "") not in ("", "0"):
+            raise
+        return [Note(topic=topic, text=f"The {topic} notes were skipped: {fn.__name__} could not compute them "
+                     f"({type(exc).__name__}: {exc}).  The tables and the requirement checks do not depend on them.",
+                     values=dict(skipped=True, step=fn.__name__, reason=f"{type(exc).__name__}: {exc}"))]
+
+
 def _compute(plan, prog):
     """Every analysis of the study: ``(results dict, objects for the plots)``."""
     from .assessment import (
@@ -812,7 +837,8 @@ def _compute(plan, prog):
     res["modes"] = dict(real=real.to_dict(), complex=cplx.to_dict())
 
     prog.step("requirements and notes")
-    notes = frequency_shift_notes(s, real, cplx) + negative_energy_notes(s, [real, cplx])
+    notes = _note_step("frequency shift", frequency_shift_notes, s, real, cplx) + \
+        _note_step("negative kinetic energy", negative_energy_notes, s, [real, cplx])
     res["notes"] = [n.to_dict() for n in notes]
     req = plan.requirements
     res["requirements"] = None if req is None else check_requirements(s, req.constraints, real, cplx, static,

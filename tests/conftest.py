@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from activemount.mounts import MOUNT_D, MOUNT_D_FREE
@@ -11,3 +13,8 @@ from activemount.mounts import MOUNT_D, MOUNT_D_FREE
 def mount_d(request):
     """Mount D with the decoupler fixed and free."""
     return request.param
+
+
+# A notes step of the study that fails is reported as skipped in a user's run; in the tests it raises (the
+# study's STRICT_NOTES_ENV), so that a bug behind a note surfaces.  Tests of the skipping unset it.
+os.environ.setdefault("ACTIVEMOUNT_STRICT_NOTES", "1")

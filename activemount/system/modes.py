@@ -32,10 +32,11 @@ import scipy.linalg
 import scipy.optimize
 
 from ..deprecation import warn_renamed
-from ..errors import ActiveMountWarning, NotRealizableError, SolverError
+from ..errors import ActiveMountWarning, NoRealModesError, NotRealizableError, SolverError
 from ..results import Result, json_safe
 from ..validation import check_choice
 from .assembly import assemble
+from .geometry import AXIS_NAMES
 from .metrics import ked, shape_metrics, tra_share
 from .support import require_supported
 
@@ -270,7 +271,7 @@ def _solve_real_modes(system, f_hz):
     scale = max(np.max(np.abs(w2)), 1e-300)
     w2 = np.where(np.abs(w2) < 1e-12 * scale, 0.0, w2)
     if np.any(w2 < 0):
-        raise SolverError(f"negative eigenvalue {w2.min():.3g} of K: stiffness matrix not positive semi-definite")
+        raise _no_real_modes(system, f_hz, w2.min())
     w = np.sqrt(w2)
     # Mass-normalised shapes; sign such that the largest entry is positive.
     for r in range(phi.shape[1]):
@@ -278,6 +279,21 @@ def _solve_real_modes(system, f_hz):
         phi[:, r] *= np.sign(phi[i, r])
     zest = np.array([phi[:, r] @ C @ phi[:, r] / (2 * w[r]) if w[r] > 0 else np.nan for r in range(w.size)])
     return _finish(system, "real", 1j * w, phi.astype(float), M, damping_est=zest)
+
+
+def _no_real_modes(system, f_hz, w2_min):
+    """The :class:`NoRealModesError` of a constant-rate stiffness matrix with a negative eigenvalue."""
+    k, _ = system.element_rates(f_hz)
+    at = "with static rates" if f_hz is None else f"at {float(f_hz):.6g} Hz"
+    neg = [(m.name, AXIS_NAMES[a], e, k[i]) for i, (m, a, e) in enumerate(system._layout["items"]) if k[i] < 0]
+    what = "; ".join(f"mount {mn} axis {ax} ({getattr(e, 'model', type(e).__name__)}) has storage stiffness "
+                     f"Re K = {ki:.4g} N/m" for mn, ax, e, ki in neg)
+    why = (f"{what} < 0" if neg else "no element's storage stiffness is negative, but the assembled stiffness "
+           "matrix is not positive semi-definite")
+    return NoRealModesError(
+        f"{system.name}: no real modes {at}: {why}, so the constant-rate stiffness matrix has a negative "
+        f"eigenvalue ({w2_min:.3g} s^-2 with M) and a mode would have an imaginary frequency; the complex modes "
+        "(modes('complex'), every element's full K(s)) exist")
 
 
 def _element_stiffness_at(system, s, exact):
