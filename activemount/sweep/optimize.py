@@ -19,6 +19,21 @@ deflection).  Everything is evaluated with the batched engine:
   (minimise the first subject to the second below a level, for levels between
   the two single-objective optima), dominated points removed.
 
+The search judges the constraints with the batched engine (constant element
+rates, the file's ``modes``).  ``activemount study`` judges the same
+requirements twice on the single system: on the real modes with static rates
+*and* on the complex modes with every element's frequency-dependent ``K(s)``
+(a hydraulic mount stiffens near its track resonance, and damping mixes
+closely spaced modes).  With ``verify=True`` (the default) the best layout is
+judged that way too (:func:`study_basis_checks`, the study's own function),
+and when it fails a constraint there the search is corrected and run again
+from it: each failing requirement becomes an extra constraint on a batched
+surrogate of the study's value (complex modes with the rates taken at the
+mode's frequency, or the static rates) shifted by the surrogate's error at
+the current layout, a bound aimed :data:`VERIFY_MARGIN` inside; at most
+:data:`VERIFY_ROUNDS` rounds.  ``feasible`` is true only when the layout
+meets every constraint as the study judges it.
+
 An optimisation that finds no feasible point returns a result with
 ``feasible = False`` and ``violations`` naming each violated constraint at the
 best point (``raise_if_infeasible()`` turns that into an error).
@@ -39,10 +54,17 @@ from ..validation import check, check_choice
 from .batch import single_threaded_blas
 from .quantities import LayoutModel, Quantity, StaticLoad, Variable
 
-__all__ = ["Objective", "Constraint", "LayoutResult", "ParetoFront", "optimize_layout", "check_constraint_set"]
+__all__ = ["Objective", "Constraint", "LayoutResult", "ParetoFront", "optimize_layout", "check_constraint_set",
+           "study_basis_checks", "FEASIBILITY_TOL", "VERIFY_ROUNDS", "VERIFY_MARGIN"]
 
 #: Tolerance on normalised constraint values for a point to count as feasible.
 FEASIBILITY_TOL = 1e-6
+#: Correction rounds at most after the search when the best layout fails a constraint as the study judges it.
+VERIFY_ROUNDS = 6
+#: In a correction round, each corrected bound is aimed this far inside (relative to the bound's magnitude, or
+#: absolute below 1): the correction is a fixed-point iteration, and without a margin the layout would land
+#: on the bound from either side, failing the study's exact test half the time.
+VERIFY_MARGIN = 1e-4
 
 
 @dataclass(frozen=True)
@@ -343,6 +365,147 @@ def _solve(prob, which, method, starts, seed, maxiter, u_init, extra=None, popsi
     return best, runs
 
 
+# ----------------------------------------------------------------------------- the study's basis
+def study_basis_checks(system, constraints, static=None):
+    """The constraints judged on one layout as ``activemount study`` judges its requirements.
+
+    Real modes with static rates and complex modes with every element's
+    frequency-dependent stiffness, each value tested against its bounds
+    (:func:`activemount.assessment.check_requirements`, the study's own
+    function; the static deflection under ``static``'s weight and torque).
+
+    Parameters
+    ----------
+    system : MountingSystem
+    constraints : sequence of Constraint
+    static : StaticLoad, optional
+        Load case of ``static_deflection``; default no torque, standard gravity.
+
+    Returns
+    -------
+    (RequirementChecks, ModeResult)
+        The checks and the complex modes they were taken from (a
+        :class:`~activemount.system.modes.ModeAssignmentWarning` of the
+        complex modes is not issued here: the study of the layout reports it).
+    """
+    import warnings
+
+    from ..assessment import check_requirements, static_deflection
+    from ..system.modes import ModeAssignmentWarning
+
+    st = static if static is not None else StaticLoad()
+    real = system.modes("real")
+    with warnings.catch_warnings():  # a candidate's near-tie is not news; the study of the result reports its own
+        warnings.simplefilter("ignore", ModeAssignmentWarning)
+        cplx = system.modes("complex")
+    sd = static_deflection(system, st.torque_nm, st.gravity)
+    return check_requirements(system, constraints, real, cplx, sd, source="optimize_layout"), cplx
+
+
+def _basis_frequency(quantity, cplx):
+    """Frequency (Hz) at which the batched surrogate of a complex-mode value takes the element rates."""
+    if quantity.name == "transmitted_force":
+        return float(quantity.frequency_hz)
+    if quantity.name == "tra_angle" or quantity.mode == "roll":
+        return float(cplx.natural_frequency_hz[cplx.roll_mode])
+    return float(cplx.natural_frequency_hz[int(np.argmax(cplx.ked[cplx.dof_names.index(quantity.mode)]))])
+
+
+def _study_failures(checks):
+    """``(constraint index, basis)`` of every requirement the study would report not met."""
+    return [(j, basis) for j, c in enumerate(checks.checks)
+            for basis, ok in (("static", c.pass_static), ("complex", c.pass_complex)) if ok is False]
+
+
+#: Surrogate frequencies closer than this (relative) share one batched model.
+_SAME_FREQUENCY = 0.1
+
+
+def _surrogates(model, constraints, pairs, cplx, x=None, checks=None, fd_step=1e-6):
+    """Batched stand-ins for the study's values: a :class:`_Problem` per model, constraints shifted to match.
+
+    ``pairs``: ``(constraint index, basis)``; basis ``"static"`` is the real modes with static rates (exact in
+    the batched engine), ``"complex"`` the complex modes with every element's rates at the frequency of the
+    constraint's mode in ``cplx`` (nearby frequencies share one model).  With ``checks`` (the study's values
+    at layout ``x``) each bound is shifted by the surrogate's error there and aimed :data:`VERIFY_MARGIN`
+    inside; without, the bounds are the constraints' own.
+    """
+    groups = []  # [kind, f or None, [(j, study value)]]
+    for j, basis in pairs:
+        q = constraints[j].quantity
+        value = None if checks is None else (checks.checks[j].value_static if basis == "static" else
+                                             checks.checks[j].value_complex)
+        if basis == "static" or q.name == "static_deflection":  # the same in every basis
+            kind, f = "real", None
+        else:
+            kind, f = "complex", _basis_frequency(q, cplx)
+        for g in groups:
+            if g[0] == kind and (f is None) == (g[1] is None) and (f is None or abs(f - g[1]) <= _SAME_FREQUENCY * g[1]):
+                g[2].append((j, value))
+                break
+        else:
+            groups.append([kind, f, [(j, value)]])
+    out = []
+    for kind, f, items in groups:
+        sur = LayoutModel(model.system, list(model.variables), kind=kind, static=model.static, f_hz=f)
+        here = None if checks is None else sur.evaluate(x[None], [constraints[j].quantity for j, _ in items])[0]
+        shifted = []
+        for i, (j, value) in enumerate(items):
+            c = constraints[j]
+            if checks is None:
+                shifted.append(c)
+                continue
+            d = value - here[i]  # the surrogate's error at this layout
+            m = VERIFY_MARGIN * max(abs(c.lower if c.lower is not None else c.upper), 1.0)
+            lo = None if c.lower is None else c.lower - d + m
+            hi = None if c.upper is None else c.upper - d - m
+            if lo is not None and hi is not None and lo > hi:
+                lo = hi = 0.5 * (lo + hi)
+            shifted.append(Constraint(c.quantity, lo, hi))
+        out.append(_Problem(sur, [], shifted, fd_step=fd_step))
+    return out
+
+
+def _as_extra(surrogates):
+    """The surrogates' constraints as extra ``(fun, jac)`` inequality constraints of :func:`_slsqp`."""
+    return [(lambda u, sp=sp: sp.g_and_jac(u)[0], lambda u, sp=sp: sp.g_and_jac(u)[1]) for sp in surrogates]
+
+
+def _search_pairs(constraints, kind, f_hz):
+    """The study's bases the search adds to its own: the complex modes, and the static rates unless searched."""
+    pairs = [(j, "complex") for j, c in enumerate(constraints) if c.quantity.name != "static_deflection"]
+    if kind != "real" or f_hz is not None:
+        pairs += [(j, "static") for j in range(len(constraints))]
+    return pairs
+
+
+def _correct(model, prob, constraints, static, best, maxiter, rounds, pairs, checks, cplx):
+    """Correct the best run until the study's basis is met (module docstring).
+
+    Returns ``(best run, checks, rounds run, runs added, why the checks could not be made or None)``.
+    """
+    from ..errors import ActiveMountError
+
+    runs, active = [], set(pairs)
+    k = 0
+    while _study_failures(checks) and k < rounds and best["violation"] <= FEASIBILITY_TOL:
+        k += 1
+        active |= set(_study_failures(checks))
+        surrogates = _surrogates(model, constraints, sorted(active), cplx, prob.to_x(best["u"]), checks, prob.h)
+        r = _slsqp(prob, best["u"], 0, _as_extra(surrogates), maxiter)
+        prob.n_designs += sum(sp.n_designs for sp in surrogates)
+        r["start"] = f"study-basis correction {k}"
+        runs.append(r)
+        if r["violation"] > FEASIBILITY_TOL:
+            break  # no layout meets the corrected constraints near this one: keep the best and its checks
+        try:
+            checks_r, cplx_r = study_basis_checks(model.system_at(prob.to_x(r["u"])), constraints, static)
+        except ActiveMountError as exc:
+            return best, checks, k, runs, f"{type(exc).__name__}: {exc}"
+        best, checks, cplx = r, checks_r, cplx_r
+    return best, checks, k, runs, None
+
+
 @dataclass
 class ParetoFront(Result):
     """Non-dominated layouts for two objectives.
@@ -416,6 +579,18 @@ class LayoutResult(Result):
         Objective and constrained quantities at the initial layout, by quantity key.
     variables : list of Variable
         The variables (names, bounds, units), in the order of ``x``.
+    study_checks : RequirementChecks or None
+        The constraints at the best point as ``activemount study`` judges them (real modes with static rates
+        and complex modes with the frequency-dependent elements; :func:`study_basis_checks`); ``None`` when
+        not judged (``verify=False``, no constraints, or :attr:`verify_error`).
+    verify_error : str or None
+        Why the best point could not be judged as the study judges it (then it is not called feasible).
+    verify_rounds : int
+        Correction rounds run because the study's basis was not met.
+    verify_s : float
+        Wall time of the judging and the corrections, s (included in :attr:`elapsed_s`).
+    basis : str
+        What the search judged the constraints on, in words.
     """
 
     variable_names: list
@@ -434,12 +609,39 @@ class LayoutResult(Result):
     elapsed_s: float = 0.0
     initial_values: dict = field(default_factory=dict)
     variables: list = field(default_factory=list)
+    study_checks: object = None
+    verify_error: str | None = None
+    verify_rounds: int = 0
+    verify_s: float = 0.0
+    basis: str = "real modes with static rates (batched engine)"
+
+    @property
+    def study_violations(self):
+        """Each constraint not met at the best point as the study judges it, with its value and basis."""
+        if self.study_checks is None:
+            return []
+        out = []
+        for c in self.study_checks.checks:
+            for name, v, ok in (("real modes with static rates", c.value_static, c.pass_static),
+                                ("complex modes", c.value_complex, c.pass_complex)):
+                if ok is False:
+                    out.append(f"{c.requirement} not met on the {name}: value {v:.6g} {c.unit}".rstrip())
+        return out
 
     @property
     def message(self):
         if self.feasible:
-            return "feasible optimum found"
-        return "no feasible layout found; violated at the best point: " + "; ".join(self.violations)
+            judged = "; every constraint also met as activemount study judges it (real modes with static rates " \
+                     "and complex modes)" if self.study_checks is not None else ""
+            return "feasible optimum found" + judged
+        if self.violations:
+            return "no feasible layout found; violated at the best point: " + "; ".join(self.violations)
+        if self.verify_error is not None:
+            return (f"not called feasible: the best layout meets every constraint on the {self.basis}, but it could "
+                    f"not be judged as activemount study judges it ({self.verify_error})")
+        return (f"no layout found that meets every constraint as activemount study judges it: the best layout meets "
+                f"them on the {self.basis}, but " + "; ".join(self.study_violations)
+                + (f" (after {self.verify_rounds} correction rounds)" if self.verify_rounds else ""))
 
     def raise_if_infeasible(self):
         """Raise :class:`~activemount.errors.SolverError` listing the violated constraints."""
@@ -462,10 +664,24 @@ class LayoutResult(Result):
             k = o.quantity.key
             lines.append(f"objective {o.label}: {self.initial_values.get(k, np.nan):.6g} -> "
                          f"{self.objective_values[k]:.6g} {o.quantity.unit}")
+        study = {} if self.study_checks is None else {c.key: c for c in self.study_checks.checks}
+
+        def judged(v, ok):
+            return "-" if v is None else f"{v:.6g} ({'ok' if ok else 'VIOLATED'})"
+
         for c in self.constraints:
             k = c.quantity.key
             ok = "ok" if bool(c.satisfied(self.constraint_values[k])) else "VIOLATED"
-            lines.append(f"constraint {c.describe()}: {self.constraint_values[k]:.6g} ({ok})")
+            line = f"constraint {c.describe()}: {self.constraint_values[k]:.6g} ({ok})"
+            if k in study:
+                sc = study[k]
+                line += (f"; as the study judges it: static rates {judged(sc.value_static, sc.pass_static)}, "
+                         f"complex modes {judged(sc.value_complex, sc.pass_complex)}")
+            lines.append(line)
+        lines.append(f"the search judged the constraints on the {self.basis}" + (
+            "" if self.study_checks is None else
+            f"; the best layout was judged again as activemount study judges it in {self.verify_s:.2f} s"
+            + (f" ({self.verify_rounds} correction rounds)" if self.verify_rounds else "")))
         lines.append(f"{self.message}; {len(self.runs)} local runs, {self.n_designs} designs evaluated "
                      f"in {self.elapsed_s:.2f} s")
         return "\n".join(lines)
@@ -480,7 +696,11 @@ class LayoutResult(Result):
                     runs=[dict(start=r["start"], objective=float(r["f"]), max_violation=float(r["violation"]),
                                success=r["success"], message=r["message"]) for r in self.runs],
                     pareto=None if self.pareto is None else self.pareto.to_dict(),
-                    n_designs=int(self.n_designs), elapsed_s=float(self.elapsed_s)))
+                    n_designs=int(self.n_designs), elapsed_s=float(self.elapsed_s), basis=self.basis,
+                    message=self.message,
+                    study_basis=None if self.study_checks is None else self.study_checks.to_dict(),
+                    study_violations=self.study_violations, verify_error=self.verify_error,
+                    verify_rounds=int(self.verify_rounds), verify_s=float(self.verify_s)))
 
     def plot(self, ax=None):
         """Pareto front when there is one, else the objective/constraint values against their requirements."""
@@ -503,7 +723,7 @@ def _as_list(items, cls, what):
 
 def optimize_layout(system, variables, objectives, constraints=(), *, kind="real", static=None, f_hz=None,
                     method="multistart", starts=4, seed=0, maxiter=200, pareto_points=9, popsize=15,
-                    initial=None):
+                    initial=None, verify=True):
     """Optimise mount rates, positions and angles of a mounting system.
 
     Parameters
@@ -531,6 +751,15 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
         Points on the Pareto front (two objectives).
     initial : array_like, optional
         Starting variable values (physical units); default the system's own.
+    verify : bool
+        Judge the best layout as ``activemount study`` judges its requirements
+        (real modes with static rates and complex modes with the
+        frequency-dependent elements, :func:`study_basis_checks`) and, when it
+        fails there, correct the search (module docstring); ``feasible`` then
+        means met on both.  With two objectives, the returned best point is
+        judged (the front is the search's).  The judging costs a few single-
+        system eigensolutions (about 0.1 s per round on the shipped 4-mount
+        layout).
 
     Returns
     -------
@@ -548,11 +777,11 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
     with single_threaded_blas():
         return _optimize_layout(system, variables, objectives, constraints, kind=kind, static=static, f_hz=f_hz,
                                 method=method, starts=starts, seed=seed, maxiter=maxiter,
-                                pareto_points=pareto_points, popsize=popsize, initial=initial)
+                                pareto_points=pareto_points, popsize=popsize, initial=initial, verify=verify)
 
 
 def _optimize_layout(system, variables, objectives, constraints, *, kind, static, f_hz, method, starts, seed,
-                     maxiter, pareto_points, popsize, initial):
+                     maxiter, pareto_points, popsize, initial, verify):
     t0 = time.perf_counter()
     variables = _as_list(variables, Variable, "variable")
     objectives = _as_list(objectives, Objective, "objective")
@@ -574,7 +803,22 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
     u_init = np.clip(prob.to_u(x_init), 0, 1)
     q_init = prob.quantities_at(prob.to_x(u_init)[None])[0]
 
-    best, runs = _solve(prob, 0, method, starts, seed, maxiter, u_init, popsize=popsize)
+    checks, cplx, verify_error, rounds, t_verify, search_extra, search_sur = None, None, None, 0, 0.0, None, []
+    verify = bool(verify) and bool(constraints)
+    if verify:
+        from ..errors import ActiveMountError
+
+        t1 = time.perf_counter()
+        try:  # the study's complex modes at the start: where each constraint's mode is, for the surrogates
+            _, cplx = study_basis_checks(model.system_at(x_init), constraints, static)
+        except ActiveMountError as exc:
+            verify_error = f"{type(exc).__name__}: {exc}"
+        else:
+            search_sur = _surrogates(model, constraints, _search_pairs(constraints, kind, f_hz), cplx,
+                                     fd_step=prob.h)
+            search_extra = _as_extra(search_sur)
+        t_verify += time.perf_counter() - t1
+    best, runs = _solve(prob, 0, method, starts, seed, maxiter, u_init, extra=search_extra, popsize=popsize)
     front = None
     if len(objectives) == 2:
         best2, runs2 = _solve(prob, 1, method, starts, seed, maxiter, u_init, popsize=popsize)
@@ -611,6 +855,21 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
                 uniq.append(i)
         front = ParetoFront(objectives=objectives, values=Q[uniq][:, :2], x=prob.to_x(U[uniq]), feasible=feas[uniq])
 
+    prob.n_designs += sum(sp.n_designs for sp in search_sur)
+    if verify and verify_error is None:
+        from ..errors import ActiveMountError
+
+        t1 = time.perf_counter()
+        try:
+            checks, cplx = study_basis_checks(model.system_at(prob.to_x(best["u"])), constraints, static)
+        except ActiveMountError as exc:
+            verify_error = f"{type(exc).__name__}: {exc}"
+        else:
+            best, checks, rounds, extra_runs, verify_error = _correct(
+                model, prob, constraints, static, best, maxiter, VERIFY_ROUNDS,
+                _search_pairs(constraints, kind, f_hz), checks, cplx)
+            runs += extra_runs
+        t_verify += time.perf_counter() - t1
     u = best["u"]
     x = prob.to_x(u)
     q = prob.quantities_at(x[None])[0]
@@ -620,11 +879,18 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
         v = q[no + j]
         if not (np.isfinite(v) and bool(c.satisfied(v, rtol=1e-6))):
             violations.append(f"{c.describe()} violated: value {v:.6g} {c.quantity.unit}".rstrip())
+    study_ok = not verify or (verify_error is None and checks is not None and not _study_failures(checks))
+    rates = "static rates" if f_hz is None else f"rates at {float(f_hz):g} Hz"
+    basis = f"{'real' if kind == 'real' else 'complex'} modes with constant {rates} (batched engine)"
+    if search_extra:
+        basis += (" and a batched stand-in for the study's complex modes (constant rates at each constrained "
+                  "mode's frequency)")
     return LayoutResult(
         variable_names=model.variable_names, x=x, x_initial=np.asarray(x_init, float),
         objectives=objectives, constraints=constraints,
         objective_values={o.quantity.key: float(q[i]) for i, o in enumerate(objectives)},
         constraint_values={c.quantity.key: float(q[no + j]) for j, c in enumerate(constraints)},
-        feasible=not violations, violations=violations, system=model.system_at(x), runs=runs, pareto=front,
-        n_designs=prob.n_designs, elapsed_s=time.perf_counter() - t0,
-        initial_values={k.key: float(v) for k, v in zip(prob.quantities, q_init)}, variables=list(model.variables))
+        feasible=not violations and study_ok, violations=violations, system=model.system_at(x), runs=runs,
+        pareto=front, n_designs=prob.n_designs, elapsed_s=time.perf_counter() - t0,
+        initial_values={k.key: float(v) for k, v in zip(prob.quantities, q_init)}, variables=list(model.variables),
+        study_checks=checks, verify_error=verify_error, verify_rounds=rounds, verify_s=t_verify, basis=basis)
