@@ -4,6 +4,7 @@ Tests import them with ``from helpers import ...`` (never from ``conftest`` or f
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -193,3 +194,23 @@ def system_text(mounts, powertrain=None, name="t"):
         text.append(f'[[mounts]]\nname = "{mname}"\nposition = {list(pos)}\nstiffness = {list(k)}\n'
                     f"damping = {list(c)}")
     return "\n".join(text) + "\n"
+
+
+def softened_transverse():
+    """The transverse layout with soft roll restrictors (a layout an optimiser once returned): its engine-bounce
+    complex mode sits at 15.5 Hz, where Mount D's storage stiffness is negative."""
+    import activemount as am
+
+    s = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+    engine, transmission, front, rear = s.mounts
+
+    def rate(m, axis, k):
+        els = list(m.elements)
+        els[axis] = dataclasses.replace(els[axis], k=k)
+        return dataclasses.replace(m, elements=tuple(els))
+
+    engine = rate(engine, 1, 30e3)
+    transmission = rate(transmission, 2, 300e3)
+    front = dataclasses.replace(rate(front, 2, 22451.5), orientation_deg=[40.5653, 0.0, 0.0])
+    rear = dataclasses.replace(rate(rear, 1, 20e3), orientation_deg=[45.0, 0.0, 0.0])
+    return s.replace(mounts=(engine, transmission, front, rear))

@@ -14,7 +14,7 @@ from activemount.assessment import (
 from activemount.sweep.optimize import Constraint
 from activemount.sweep.quantities import Quantity, StaticLoad
 
-from helpers import REPO, symmetric_system
+from helpers import REPO, softened_transverse, symmetric_system
 
 ACTIVE = REPO / "systems" / "powertrain_1active_3passive.toml"
 
@@ -139,3 +139,23 @@ def test_negative_energy_note_splits_own_and_coupling_terms(active):
 def test_principal_inertia_gives_no_negative_energy():
     s = symmetric_system()
     assert negative_energy_notes(s, [s.modes("real"), s.modes("complex")]) == []
+
+
+def test_frequency_shift_note_is_skipped_in_words_where_there_are_no_real_modes():
+    # A complex mode whose frequency lies where Mount D's storage stiffness is negative: no real modes with the
+    # rates at that frequency exist, so that mode's note says it was skipped and why; the others are computed.
+    from activemount.mounts import MOUNT_D
+
+    s = softened_transverse()
+    real, cplx = s.modes("real"), s.modes("complex")
+    K = MOUNT_D.dynamic_stiffness(cplx.natural_frequency_hz)
+    shifted = np.abs(cplx.natural_frequency_hz - real.natural_frequency_hz) > 0.1 * real.natural_frequency_hz
+    assert np.any(shifted & (K.real < 0)), "the case needs a shifted mode where Re K < 0"
+    notes = frequency_shift_notes(s, real, cplx)
+    skipped = [n for n in notes if n.values.get("skipped")]
+    assert len(skipped) == int(np.sum(shifted & (K.real < 0)))
+    for n in skipped:
+        f = n.values["complex_hz"]
+        assert float(MOUNT_D.dynamic_stiffness(np.array([f]))[0].real) < 0
+        assert f"skipped at {f:.1f} Hz" in n.text and "mount engine axis r" in n.text and "N/m" in n.text
+

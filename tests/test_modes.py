@@ -172,3 +172,32 @@ def test_a_small_assignment_margin_warns_in_words(monkeypatch):
     with pytest.warns(modes_module.ModeAssignmentWarning, match=r"near-tie"):
         result = fresh.modes()
     assert "NEAR-TIE" in result.summary()
+
+
+def test_no_real_modes_where_the_hydraulic_mount_has_negative_storage_stiffness():
+    # Mount D (the engine mount's r axis of the transverse layout): between its notch and its inertia-track
+    # resonance the fluid column's inertia outweighs the rubber, and its storage stiffness Re K(f) is negative.
+    # Found from the mount's own K(f), not from the code under test.
+    import re
+
+    from activemount.errors import NoRealModesError, SolverError
+    from activemount.mounts import MOUNT_D
+
+    s = am.load_system(REPO / "systems" / "transverse_4mount.toml")
+    assert s.elements[s.element_names.index("engine_r")] == MOUNT_D
+    f = np.linspace(1.0, 60.0, 5901)
+    K = MOUNT_D.dynamic_stiffness(f)
+    assert np.any(K.real < 0), "Mount D's storage stiffness dips below zero below its track resonance"
+    f0 = float(f[np.argmin(K.real)])
+    k0 = float(MOUNT_D.dynamic_stiffness(np.array([f0]))[0].real)
+    # -1.5 MN/m along one axis outweighs what the other mounts give that direction: K is indefinite
+    M, Kf, _ = s.matrices(f0)
+    assert np.linalg.eigvalsh(Kf).min() < 0
+    with pytest.raises(NoRealModesError) as exc:
+        s.modes("real", f_hz=f0)
+    msg = str(exc.value)
+    assert f"at {f0:.6g} Hz" in msg and "mount engine axis r" in msg and "complex modes" in msg
+    assert float(re.search(r"Re K = (\S+) N/m", msg).group(1)) == pytest.approx(k0, rel=1e-3)  # printed to 4 digits
+    assert isinstance(exc.value, SolverError)  # what the error was before: callers catching it still do
+    f_pos = float(f[K.real > 0][0])
+    assert s.modes("real", f_hz=f_pos).natural_frequency_hz.min() > 0  # where Re K > 0 the real modes exist

@@ -191,3 +191,63 @@ def test_static_deflection_quantity_closed_form():
     t = np.radians(theta)
     kzz = KQ * np.sin(t) ** 2 + KR * np.cos(t) ** 2  # vertical rate of one inclined mount
     np.testing.assert_allclose(val, 1e3 * 100.0 * 9.81 / (4 * kzz), rtol=1e-10)
+
+
+def _complex_values(system):
+    """Bounce frequency, roll frequency and TRA angle of the complex modes, picked by kinetic energy (the
+    quantities' definitions), straight from the single-system eigensolution (a near-tie warning of the
+    mode assignment is the study's to report, not this test's)."""
+    import warnings
+
+    from activemount.system.modes import ModeAssignmentWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModeAssignmentWarning)
+        c = system.modes("complex")
+    return (float(c.natural_frequency_hz[int(np.argmax(c.ked[c.dof_names.index("z")]))]),
+            float(c.natural_frequency_hz[c.roll_mode]), float(c.tra_alignment_deg))
+
+
+def test_feasible_means_met_on_the_complex_modes_the_study_judges():
+    # Mount D stiffens with frequency and damping mixes the close bounce and roll modes, so a layout on the
+    # static-rate bounds can miss them on the complex modes.  Unverified, the search calls such a layout
+    # feasible; verified (the default), the returned layout meets every bound on both bases.
+    from activemount.io.specs import load_optimization_spec
+
+    spec = load_optimization_spec(REPO / "designs" / "layout_optimisation.toml")
+    plain = spec.run(starts=2, verify=False)
+    assert plain.feasible and plain.study_checks is None
+    fz, froll, angle = _complex_values(plain.system)
+    assert not (5.0 <= fz <= 7.0 and 7.0 <= froll <= 10.0 and angle <= 10.0), "the case needs a disagreement"
+
+    res = spec.run(starts=2)
+    assert res.feasible and res.study_checks.passed and "as activemount study judges it" in res.message
+    fz, froll, angle = _complex_values(res.system)
+    tol = 1e-9 * 10.0  # the study's own test: rtol 1e-9 of the bound (Constraint.satisfied)
+    assert 5.0 - tol <= fz <= 7.0 + tol and 7.0 - tol <= froll <= 10.0 + tol and angle <= 10.0 + tol
+    r = res.system.modes("real")  # and still on the static rates the search judged
+    assert r.tra_alignment_deg <= 10.0 + 1e-6 and 7.0 - 1e-6 <= r.natural_frequency_hz[r.roll_mode] <= 10.0 + 1e-6
+    assert "complex modes" in res.summary() and res.to_dict()["study_basis"]["passed"]
+
+
+def test_a_layout_the_study_would_reject_is_not_called_feasible():
+    # A bound on the bounce frequency half-way between its static-rate and its complex-mode value: the
+    # static-rate mode meets it, the complex mode does not, and one angle moved by +-1 deg cannot close a gap of
+    # several tenths of a hertz.
+    from activemount.io.specs import load_optimization_spec
+
+    spec = load_optimization_spec(REPO / "designs" / "layout_optimisation.toml")
+    s = spec.system
+    r = s.modes("real")
+    fz_static = float(r.natural_frequency_hz[int(np.argmax(r.ked[2]))])
+    fz_complex = _complex_values(s)[0]
+    assert abs(fz_complex - fz_static) > 0.2, "the case needs the two bases apart"
+    mid = 0.5 * (fz_static + fz_complex)
+    only_real = Constraint(Quantity("frequency", "z"), **({"lower": mid} if fz_static > mid else {"upper": mid}))
+    var = Variable("front", "orientation.x", 29.0, 31.0)  # too little freedom to bring the complex mode down
+    res = optimize_layout(s, [var], ROLL, [only_real], static=spec.static, starts=1)
+    assert res.violations == [] and not res.feasible
+    assert "no layout found that meets every constraint as activemount study judges it" in res.message
+    assert "not met on the complex modes" in res.message
+    with pytest.raises(SolverError, match="as activemount study judges it"):
+        res.raise_if_infeasible()

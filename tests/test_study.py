@@ -14,7 +14,7 @@ import pytest
 import activemount as am
 from activemount.study import SCHEMA_PATH, run_study
 
-from helpers import BAD, REPO, run_cli
+from helpers import BAD, REPO, run_cli, softened_transverse
 
 PROMISED = {"report.md", "report.html", "results.json", "ked.png", "decoupling.png", "forces_passive.png",
             "active_control.png", "engine_orders.png"}
@@ -522,22 +522,76 @@ def test_requirements_file_is_checked_with_pass_and_fail(tmp_path, capsys):
 
 
 @pytest.mark.timeout(300)
-def test_optimised_system_file_is_studied_against_the_optimisation_constraints(tmp_path, capsys):
-    # optimize --system-out writes the constraints as the file's requirements; the study's static-rate values
-    # (single-system modes) equal the optimiser's (batched engine): two computations of the same quantities
+@pytest.mark.parametrize("starts", [1, 2])
+def test_optimised_system_file_is_studied_against_the_optimisation_constraints(tmp_path, capsys, starts):
+    # optimize --system-out writes the constraints as the file's requirements; the study judges them on the real
+    # modes with static rates and on the complex modes, and the optimiser judges its best layout the same way:
+    # the two agree on every constraint, and the optimiser calls the layout feasible exactly when the study finds
+    # every requirement met.  (One start ends infeasible, two find a feasible layout: both verdicts are tested.)
     sysfile = tmp_path / "optimised.toml"
-    rc = am.cli.main(["optimize", str(REPO / "designs" / "layout_optimisation.toml"), "--starts", "1", "--json",
-                      "--system-out", str(sysfile)])
-    opt = json.loads(capsys.readouterr().out)
-    assert rc in (0, 1)
-    rc, _out, err = run_cli(capsys, "study", str(sysfile), "--out", str(tmp_path / "s"), "--quiet")
+    rc_opt, out, err = run_cli(capsys, "optimize", str(REPO / "designs" / "layout_optimisation.toml"), "--starts",
+                               str(starts), "--json", "--system-out", str(sysfile))
+    opt = json.loads(out)
+    assert rc_opt == (0 if opt["feasible"] else 1), err
+    assert opt["feasible"] == (starts == 2)
+    rc, out, err = run_cli(capsys, "study", str(sysfile), "--out", str(tmp_path / "s"), "--quiet")
     assert rc == 0, err
     data = json.loads((tmp_path / "s" / "results.json").read_text())
     checks = {c["key"]: c for c in data["requirements"]["checks"]}
-    assert set(checks) == set(opt["constraints"])
+    judged = {c["key"]: c for c in opt["study_basis"]["checks"]}
+    assert set(checks) == set(opt["constraints"]) == set(judged)
     for key, value in opt["constraints"].items():
+        # static rates: the batched engine (optimiser) against single-system modes (study), two computations
+        # of one eigenproblem: round-off of the eigensolvers and the FD-free evaluation, far below 1e-6
         assert checks[key]["value_static"] == pytest.approx(value, rel=1e-6, abs=1e-9), key
+        # the study's basis: the same checks on the layout in memory and on the file read back (floats written
+        # with repr, so the file is the same layout): equal to round-off
+        for v in ("value_static", "value_complex"):
+            assert checks[key][v] == pytest.approx(judged[key][v], rel=1e-9, abs=1e-12), (key, v)
+        assert (checks[key]["pass_static"], checks[key]["pass_complex"]) == \
+            (judged[key]["pass_static"], judged[key]["pass_complex"]), key
+    met = sum(c["pass_static"] is not False and c["pass_complex"] is not False for c in checks.values())
+    assert f"requirements: {met} of {len(checks)} met" in out
+    assert opt["feasible"] == (met == len(checks)) == data["requirements"]["passed"]
+    if not opt["feasible"] and not opt["violations"]:
+        assert "as activemount study judges it" in opt["message"]
     assert data["settings"]["static_torque_nm"] == 150.0
+
+
+def test_a_study_completes_where_a_note_has_no_real_modes(tmp_path):
+    # The layout's engine-bounce complex mode lies where Mount D's storage stiffness is negative (the
+    # assessment test builds it and checks that): no real modes exist there; the study completes and its
+    # frequency-shift note says it was skipped at that frequency and why.
+    from activemount.io.system import write_system
+
+    path = write_system(softened_transverse(), tmp_path / "soft.toml")
+    res = run_study(path, tmp_path / "s", quiet=True)
+    skipped = [n for n in res.results["notes"] if n["values"].get("skipped")]
+    assert skipped and all(n["topic"] == "frequency shift" for n in skipped)
+    f = skipped[0]["values"]["complex_hz"]
+    assert f"skipped at {f:.1f} Hz" in skipped[0]["text"] and "storage stiffness" in skipped[0]["text"]
+    assert f"skipped at {f:.1f} Hz" in (tmp_path / "s" / "report.md").read_text()
+
+
+def test_a_failing_notes_step_becomes_a_note_but_a_bug_surfaces(monkeypatch):
+    from activemount.errors import SolverError
+    from activemount.study import STRICT_NOTES_ENV, _note_step
+
+    def fails(*args):
+        raise SolverError("complex mode did not converge from 12.000 Hz")
+
+    def buggy(*args):
+        raise TypeError("a bug")
+
+    monkeypatch.delenv(STRICT_NOTES_ENV, raising=False)
+    (note,) = _note_step("frequency shift", fails, None)
+    assert note.topic == "frequency shift" and note.values["skipped"] and note.values["step"] == "fails"
+    assert "skipped" in note.text and "did not converge from 12.000 Hz" in note.text
+    with pytest.raises(TypeError, match="a bug"):  # not one of the package's errors: a bug, never hidden
+        _note_step("frequency shift", buggy, None)
+    monkeypatch.setenv(STRICT_NOTES_ENV, "1")
+    with pytest.raises(SolverError):  # the tests' setting: a failing note raises
+        _note_step("frequency shift", fails, None)
 
 
 # ----------------------------------------------------------------- the output folder

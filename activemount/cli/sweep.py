@@ -110,7 +110,7 @@ def run_optimize(args):
         header = [f"The optimised layout of {spec.system.name}: written by `activemount optimize {args.file}`.",
                   "A complete system file (activemount study / modes read it); the optimisation's constraints",
                   "are its [[requirements]], checked by `activemount study`.",
-                  f"{'feasible' if res.feasible else 'INFEASIBLE'}; optimised variables (initial -> optimum):"]
+                  f"{res.message.split('; ')[0]}; optimised variables (initial -> optimum):"]
         header += [f"  {n}: {a:.6g} -> {b:.6g}" for n, a, b in zip(res.variable_names, res.x_initial, res.x)]
         write_system(res.system, args.system_out, header=header, requirements=res.constraints, static=spec.static,
                      description=f"optimised layout of {spec.system.name} ({args.file})")
