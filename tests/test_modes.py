@@ -191,7 +191,7 @@ def test_no_real_modes_where_the_hydraulic_mount_has_negative_storage_stiffness(
     f0 = float(f[np.argmin(K.real)])
     k0 = float(MOUNT_D.dynamic_stiffness(np.array([f0]))[0].real)
     # -1.5 MN/m along one axis outweighs what the other mounts give that direction: K is indefinite
-    M, Kf, _ = s.matrices(f0)
+    _, Kf, _ = s.matrices(f0)
     assert np.linalg.eigvalsh(Kf).min() < 0
     with pytest.raises(NoRealModesError) as exc:
         s.modes("real", f_hz=f0)

@@ -440,7 +440,8 @@ def _surrogates(model, constraints, pairs, cplx, x=None, checks=None, fd_step=1e
         else:
             kind, f = "complex", _basis_frequency(q, cplx)
         for g in groups:
-            if g[0] == kind and (f is None) == (g[1] is None) and (f is None or abs(f - g[1]) <= _SAME_FREQUENCY * g[1]):
+            near = f is None if g[1] is None else f is not None and abs(f - g[1]) <= _SAME_FREQUENCY * g[1]
+            if g[0] == kind and near:
                 g[2].append((j, value))
                 break
         else:
