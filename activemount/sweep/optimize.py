@@ -755,12 +755,14 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
     verify : bool
         Judge the best layout as ``activemount study`` judges its requirements
         (real modes with static rates and complex modes with the
-        frequency-dependent elements, :func:`study_basis_checks`) and, when it
+        frequency-dependent elements, :func:`study_basis_checks`), search with
+        a batched stand-in for the complex modes, and, when the best layout
         fails there, correct the search (module docstring); ``feasible`` then
         means met on both.  With two objectives, the returned best point is
-        judged (the front is the search's).  The judging costs a few single-
-        system eigensolutions (about 0.1 s per round on the shipped 4-mount
-        layout).
+        judged (the front and its ``feasible`` flags are the search's, on the
+        file's basis).  Judging one layout costs about 15 ms on the shipped
+        4-mount layout; the stand-in makes the search up to about five times
+        slower (8 starts of ``designs/layout_optimisation.toml``).
 
     Returns
     -------
@@ -812,8 +814,8 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
         t1 = time.perf_counter()
         try:  # the study's complex modes at the start: where each constraint's mode is, for the surrogates
             _, cplx = study_basis_checks(model.system_at(x_init), constraints, static)
-        except ActiveMountError as exc:
-            verify_error = f"{type(exc).__name__}: {exc}"
+        except ActiveMountError:
+            pass  # the start has no complex modes to go by: the search runs without the stand-in, judged after
         else:
             search_sur = _surrogates(model, constraints, _search_pairs(constraints, kind, f_hz), cplx,
                                      fd_step=prob.h)
@@ -857,9 +859,7 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
         front = ParetoFront(objectives=objectives, values=Q[uniq][:, :2], x=prob.to_x(U[uniq]), feasible=feas[uniq])
 
     prob.n_designs += sum(sp.n_designs for sp in search_sur)
-    if verify and verify_error is None:
-        from ..errors import ActiveMountError
-
+    if verify:
         t1 = time.perf_counter()
         try:
             checks, cplx = study_basis_checks(model.system_at(prob.to_x(best["u"])), constraints, static)
