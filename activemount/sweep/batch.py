@@ -309,6 +309,10 @@ class BatchModes:
         Real modes: ``phi^T C phi / (2 omega)``.
     dof_names : tuple of str
         Names of the six DOFs, the ``dof`` axis of ``ked`` and ``shapes``.
+    tracking : ModeTracking or None
+        When set (:meth:`activemount.sweep.tracking.ModeReference.apply`), a named mode is the
+        sampled mode tracked by shape to the nominal mode of that name (:meth:`mode_index`),
+        not the design's own largest-KED mode (:meth:`label_index`).
     """
 
     kind: str
@@ -322,6 +326,7 @@ class BatchModes:
     shapes: np.ndarray | None = None
     modal_damping_estimate: np.ndarray | None = None
     dof_names: tuple = field(default=DOF_NAMES)
+    tracking: object = None
 
     def __iter__(self):
         return iter((self.natural_frequency_hz, self.damping_ratio, self.ked))
@@ -339,16 +344,29 @@ class BatchModes:
         """Index of the torque-roll mode of each design (largest ``tra_ked``), (N,)."""
         return np.argmax(np.nan_to_num(self.tra_ked, nan=-np.inf), axis=1)
 
-    def mode_index(self, mode):
-        """Index (N,) of a named mode: a DOF name (the mode with the largest KED in that DOF) or "roll"."""
+    def label_index(self, mode):
+        """Index (N,) of a named mode by each design's own largest entry.
+
+        A DOF name is the mode with the largest KED in that DOF, "roll" the mode with the largest TRA share.
+        """
         check_choice("mode", mode, MODE_NAMES)
         if mode == "roll":
             return self.roll_mode
         k = self.dof_names.index(mode)
         return np.argmax(np.nan_to_num(self.ked[:, k, :], nan=-np.inf), axis=1)
 
+    def mode_index(self, mode):
+        """Index (N,) of a named mode: tracked by shape when ``tracking`` is set, else :meth:`label_index`.
+
+        A tracked mode without a match is -1 (its quantities are NaN).
+        """
+        if self.tracking is not None:
+            return self.tracking.mode_index(mode)
+        return self.label_index(mode)
+
     def _pick(self, arr, idx):
-        return np.take_along_axis(arr, idx[:, None], axis=1)[:, 0]
+        v = np.take_along_axis(arr, np.maximum(idx, 0)[:, None], axis=1)[:, 0]
+        return np.where(idx >= 0, v, np.nan)  # -1: a tracked mode without a match
 
     def frequency(self, mode):
         """Natural frequency (Hz) of a named mode, (N,)."""
@@ -364,7 +382,7 @@ class BatchModes:
 
     def tra_alignment_deg(self):
         """Angle (deg) between the roll mode's rotation axis and the TRA, (N,)."""
-        return self._pick(self.tra_angle_deg, self.roll_mode)
+        return self._pick(self.tra_angle_deg, self.mode_index("roll"))
 
     def damping(self, mode):
         """Damping ratio of a named mode, (N,)."""

@@ -315,8 +315,33 @@ class LayoutModel:
         return self.system.replace(mounts=tuple(mounts))
 
 
-def evaluate_designs(designs, quantities, kind="real", static=None):
-    """Evaluate quantities on a :class:`BatchDesigns`: array (N, n_q)."""
+def evaluate_designs(designs, quantities, kind="real", static=None, reference=None, return_modes=False):
+    """Evaluate quantities on a :class:`BatchDesigns`.
+
+    Parameters
+    ----------
+    designs : BatchDesigns
+        N designs.
+    quantities : sequence of Quantity
+        What to evaluate.
+    kind : {"real", "complex"}
+        Modes of the modal quantities.
+    static : StaticLoad, optional
+        Load case of ``static_deflection``.
+    reference : ModeReference, optional
+        Track the named modes by shape against these (nominal) modes
+        (:mod:`activemount.sweep.tracking`); a mode without a match gives NaN.
+        Default: each design's largest-KED labels.
+    return_modes : bool
+        Also return the :class:`~activemount.sweep.batch.BatchModes` (``None``
+        when no quantity is modal).
+
+    Returns
+    -------
+    values : ndarray (N, n_q)
+    modes : BatchModes or None
+        Only with ``return_modes=True``; its ``tracking`` is set with a ``reference``.
+    """
     quantities = list(quantities)
     out = np.empty((designs.n, len(quantities)))
     modes = None
@@ -325,7 +350,9 @@ def evaluate_designs(designs, quantities, kind="real", static=None):
     for j, q in enumerate(quantities):
         if q.name in ("frequency", "decoupling", "tra_angle", "damping_ratio"):
             if modes is None:
-                modes = modes_batch(designs=designs, kind=kind)
+                modes = modes_batch(designs=designs, kind=kind, shapes=reference is not None)
+                if reference is not None:
+                    modes = reference.apply(designs, modes)
             if q.name == "frequency":
                 out[:, j] = modes.frequency(q.mode)
             elif q.name == "decoupling":
@@ -347,4 +374,4 @@ def evaluate_designs(designs, quantities, kind="real", static=None):
                 _, defl = static_deflection_batch(designs, st.torque_nm, st.gravity)
                 static_res = 1e3 * np.max(defl, axis=1)
             out[:, j] = static_res
-    return out
+    return (out, modes) if return_modes else out

@@ -28,6 +28,7 @@ from .batch import MODE_NAMES, BatchDesigns, assemble_batch, designs_from_system
 from .distributed import run_chunks
 from .optimize import Constraint, check_constraint_set
 from .quantities import LayoutModel, Quantity, StaticLoad, evaluate_designs
+from .tracking import MAC_THRESHOLD, ModeReference
 
 __all__ = ["Tolerances", "SweepResult", "monte_carlo", "sweep_layouts", "default_quantities", "INVALID_REASONS",
            "MAX_SWEEP_SAMPLES", "MAX_KEPT_SAMPLES"]
@@ -130,26 +131,51 @@ INVALID_REASONS = {
 }
 
 
-def _invalid(d, V):
-    """Per design: the key of :data:`INVALID_REASONS` that makes it invalid, or ``""``."""
+def _invalid(d, V, unmatched=None):
+    """Per design: the key of :data:`INVALID_REASONS` that makes it invalid, or ``""``.
+
+    ``unmatched`` (N, n_q) marks values that are NaN because their tracked mode has no
+    match: they leave that quantity's statistics, not the design's.
+    """
     M, K, _ = assemble_batch(d)
     free = free_direction_count(M, K) > 0
-    nonfinite = ~np.all(np.isfinite(V), axis=1)
+    ok = np.isfinite(V) if unmatched is None else np.isfinite(V) | unmatched
+    nonfinite = ~np.all(ok, axis=1)
     return np.where(free, "free", np.where(nonfinite, "nonfinite", ""))
 
 
-def _chunk(sampler, quantities, requirements, kind, static, seed, index, n, keep):
+def _mode_name(q):
+    """The named mode a quantity addresses (``tra_angle``: the roll mode), or ``None``."""
+    return "roll" if q.name == "tra_angle" else q.mode
+
+
+def _unmatched_values(reference, quantities, modes):
+    """(N, n_q) bool: the value is NaN because its tracked mode has no match in that design."""
+    matched = modes.tracking.matched
+    unmatched = np.zeros((matched.shape[0], len(quantities)), bool)
+    for j, q in enumerate(quantities):
+        name = _mode_name(q)
+        if name is not None:  # a design without six modes is invalid for its own reason
+            unmatched[:, j] = modes.valid & ~matched[:, reference.index[name]]
+    return unmatched
+
+
+def _chunk(sampler, quantities, requirements, kind, static, seed, index, n, keep, reference=None):
     """One task: draw ``n`` designs, evaluate, reduce.  Module level so Dask can pickle it.
 
     A design that is a free body or a mechanism, or has a quantity without a
     finite value, is *invalid*: it is counted by reason, left out of every
-    statistic (all its values become NaN) and fails every requirement.
+    statistic (all its values become NaN) and fails every requirement.  With a
+    ``reference`` (mode tracking), a quantity of a mode without a match is NaN
+    in that design only: it leaves that quantity's statistics and fails the
+    requirements on it; the unmatched modes are counted.
     """
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
     drawn = sampler(rng, n)
     d, X = drawn if isinstance(drawn, tuple) else (drawn, None)
-    V = evaluate_designs(d, quantities, kind=kind, static=static)
-    why = _invalid(d, V)
+    V, modes = evaluate_designs(d, quantities, kind=kind, static=static, reference=reference, return_modes=True)
+    tracked = reference is not None and modes is not None
+    why = _invalid(d, V, _unmatched_values(reference, quantities, modes) if tracked else None)
     V[why != ""] = np.nan
     keyidx = {q.key: j for j, q in enumerate(quantities)}
     ok = np.stack([c.satisfied(V[:, keyidx[c.quantity.key]]) for c in requirements], axis=1) if requirements \
@@ -168,6 +194,15 @@ def _chunk(sampler, quantities, requirements, kind, static, seed, index, n, keep
                passed=ok.sum(axis=0),
                passed_all=int(np.all(ok, axis=1).sum()) if requirements else int(valid.sum()),
                invalid={k: int(np.sum(why == k)) for k in INVALID_REASONS})
+    if tracked:
+        tr = modes.tracking
+        names = sorted({_mode_name(q) for q in quantities} - {None}, key=MODE_NAMES.index)
+        ok = valid[:, None] & tr.matched
+        out["tracking"] = dict(
+            unmatched=np.sum(valid[:, None] & ~tr.matched, axis=0),
+            smallest_mac=np.where(valid[:, None], tr.pair_mac, np.inf).min(axis=0),
+            relabelled={m: int(np.sum(ok[:, reference.index[m]] & (tr.mode_index(m) != modes.label_index(m))))
+                        for m in names})
     if keep:
         out["samples"] = V
         out["x"] = X
@@ -205,7 +240,15 @@ class SweepResult(Result):
     variable_names : list of str
         Names of the columns of ``x`` (layout sweeps).
     settings : dict
-        How the sweep ran: random-number ``seed``, ``chunk_size``, ``modes`` and ``n_chunks``.
+        How the sweep ran: random-number ``seed``, ``chunk_size``, ``modes``, ``n_chunks`` and
+        ``track_modes`` (named modes tracked by shape, or each design's largest-KED labels).
+    mode_tracking : dict
+        With mode tracking (:mod:`activemount.sweep.tracking`; empty otherwise): ``method``,
+        ``threshold`` (smallest MAC of a match), and per nominal mode (keyed by its label, e.g.
+        ``"z (10.85 Hz)"``) the valid designs where it has no match (``unmatched``; its quantities
+        are NaN there and its requirements fail) and the ``smallest_mac`` of its assigned pairs;
+        ``relabelled``: per named mode, the designs whose largest-KED label would have named another
+        mode than the tracked one (the label swaps tracking removes).
     """
 
     kind: str
@@ -225,6 +268,7 @@ class SweepResult(Result):
     settings: dict = field(default_factory=dict)
     n_invalid: int = 0
     invalid_reasons: dict = field(default_factory=dict)
+    mode_tracking: dict = field(default_factory=dict)
 
     @property
     def n_valid(self):
@@ -234,6 +278,31 @@ class SweepResult(Result):
     @property
     def keys(self):
         return [q.key for q in self.quantities]
+
+    @property
+    def n_unmatched(self):
+        """Unmatched (nominal mode, design) pairs of mode tracking (0 without tracking)."""
+        return int(sum(self.mode_tracking.get("unmatched", {}).values()))
+
+    def _tracking_lines(self):
+        t = self.mode_tracking
+        if not t:
+            return []
+        lines = [f"named modes tracked by shape: {t['method']}, a match at MAC >= {t['threshold']:g}"]
+        swaps = {m: c for m, c in t["relabelled"].items() if c}
+        if swaps:
+            lines.append("  the largest-KED label would have named another mode for "
+                         + ", ".join(f"{m} in {c} designs ({100 * c / self.n:.2f} %)" for m, c in swaps.items()))
+        lost = {m: c for m, c in t["unmatched"].items() if c}
+        if lost:
+            lines.append("  UNMATCHED (no sampled mode resembles the nominal one; its quantities are left out of "
+                         "the statistics there and its requirements count as failed): "
+                         + ", ".join(f"{m} in {c} designs" for m, c in lost.items()))
+        else:
+            low = min(t["smallest_mac"].items(), key=lambda kv: kv[1], default=None)
+            lines.append("  every mode matched in every valid design" +
+                         (f" (smallest MAC {low[1]:.3f}, {low[0]})" if low and np.isfinite(low[1]) else ""))
+        return lines
 
     def values(self, key):
         """Per-design values of one quantity (needs kept samples)."""
@@ -262,8 +331,8 @@ class SweepResult(Result):
             why = ", ".join(f"{k} {why}" for why, k in self.invalid_reasons.items())
             lines[0] += (f"; {self.n_invalid} invalid ({why}): left out of the statistics below and counted as "
                          "failing every requirement")
-        lines += [
-                  f"{'quantity':<28} {'nominal':>10} {'mean':>10} {'std':>10} {'min':>10} {'max':>10}"]
+        lines += self._tracking_lines()
+        lines += [f"{'quantity':<28} {'nominal':>10} {'mean':>10} {'std':>10} {'min':>10} {'max':>10}"]
         for j, q in enumerate(self.quantities):
             lines.append(f"{q.key:<28} {self.nominal[j]:10.4g} {self.mean[j]:10.4g} {self.std[j]:10.4g} "
                          f"{self.min[j]:10.4g} {self.max[j]:10.4g}")
@@ -284,7 +353,8 @@ class SweepResult(Result):
                    requirements=[dict(requirement=c.describe(), probability=float(p))
                                  for c, p in zip(self.requirements, self.probability)],
                    probability_all=float(self.probability_all), settings=self.settings,
-                   n_valid=int(self.n_valid), n_invalid=int(self.n_invalid), invalid_reasons=self.invalid_reasons)
+                   n_valid=int(self.n_valid), n_invalid=int(self.n_invalid), invalid_reasons=self.invalid_reasons,
+                   mode_tracking=self.mode_tracking)
         if samples and self.samples is not None:
             out["samples"] = self.samples
         return json_safe(out)
@@ -296,7 +366,22 @@ class SweepResult(Result):
         return plot_sweep_histograms(self, keys=keys, bins=bins)
 
 
-def _reduce(kind, parts, quantities, requirements, nominal, keep, variable_names, settings):
+def _tracking_summary(parts, reference):
+    """The ``mode_tracking`` of a result from the chunks' counts (empty without tracking)."""
+    parts = [p["tracking"] for p in parts if "tracking" in p]
+    if reference is None or not parts:
+        return {}
+    labels = [reference.label(j) for j in range(reference.shapes.shape[1])]
+    unmatched = sum(p["unmatched"] for p in parts)
+    low = np.min([p["smallest_mac"] for p in parts], axis=0)
+    return dict(method=f"mass-weighted MAC against the nominal {reference.kind} modes, optimal one-to-one assignment",
+                threshold=float(reference.threshold),
+                unmatched={lab: int(c) for lab, c in zip(labels, unmatched)},
+                smallest_mac={lab: float(v) if np.isfinite(v) else None for lab, v in zip(labels, low)},
+                relabelled={m: sum(p["relabelled"][m] for p in parts) for m in parts[0]["relabelled"]})
+
+
+def _reduce(kind, parts, quantities, requirements, nominal, keep, variable_names, settings, reference=None):
     n = sum(p["n"] for p in parts)
     nf = np.zeros_like(parts[0]["n_finite"])
     mean = np.zeros_like(parts[0]["mean"])
@@ -330,7 +415,8 @@ def _reduce(kind, parts, quantities, requirements, nominal, keep, variable_names
                        mean=mean, std=np.sqrt(var), min=mn, max=mx, probability=np.asarray(prob, float),
                        probability_all=float(pall), samples=samples, x=X, variable_names=variable_names,
                        settings=settings, n_invalid=int(n_invalid),
-                       invalid_reasons={INVALID_REASONS[k]: c for k, c in invalid.items() if c})
+                       invalid_reasons={INVALID_REASONS[k]: c for k, c in invalid.items() if c},
+                       mode_tracking=_tracking_summary(parts, reference))
 
 
 #: Most designs of one sweep unless ``max_samples`` (``--max-samples``) says more: the sweep runs in chunks,
@@ -342,7 +428,7 @@ MAX_KEPT_SAMPLES = 1_000_000
 
 def _run(kind, sampler, nominal_designs, n, quantities, requirements, kind_modes, static, seed, chunk_size,
          backend, scheduler, n_workers, progress, keep_samples, variable_names, client=None, processes=True,
-         max_samples=MAX_SWEEP_SAMPLES):
+         max_samples=MAX_SWEEP_SAMPLES, track_modes=False, mac_threshold=MAC_THRESHOLD):
     max_samples = check("max_samples", max_samples, shape=(), integer=True, lower=1)
     n = check("n", n, shape=(), integer=True, lower=1)
     check_size(f"a {kind} sweep of {n} designs", n, max_samples, unit="designs",
@@ -362,24 +448,38 @@ def _run(kind, sampler, nominal_designs, n, quantities, requirements, kind_modes
             quantities.append(c.quantity)
             keys.append(c.quantity.key)
     static = static if static is not None else StaticLoad()
-    nominal = evaluate_designs(nominal_designs, quantities, kind=kind_modes, static=static)[0]
+    modal = any(_mode_name(q) is not None for q in quantities)
+    reference = ModeReference.from_designs(nominal_designs, kind_modes, mac_threshold) if track_modes and modal \
+        else None
+    nominal = evaluate_designs(nominal_designs, quantities, kind=kind_modes, static=static, reference=reference)[0]
     keep = (n <= 200_000) if keep_samples is None else bool(keep_samples)
     if keep:
         check_size(f"keeping the values of {n} designs", n, MAX_KEPT_SAMPLES, unit="designs",
                    limit_name="MAX_KEPT_SAMPLES", hint="histograms (--png) and per-design values need them all in "
                    "memory: sweep fewer designs for the plot, or leave the plot out")
     sizes = [min(chunk_size, n - s) for s in range(0, n, chunk_size)]
-    args = [(sampler, quantities, requirements, kind_modes, static, seed, i, m, keep) for i, m in enumerate(sizes)]
+    args = [(sampler, quantities, requirements, kind_modes, static, seed, i, m, keep, reference)
+            for i, m in enumerate(sizes)]
     parts = run_chunks(_chunk, args, backend=backend, scheduler=scheduler, client=client, n_workers=n_workers,
                        progress=progress, label=kind, processes=processes)
-    settings = dict(seed=int(seed), chunk_size=int(chunk_size), modes=kind_modes, n_chunks=len(sizes))
-    return _reduce(kind, parts, quantities, requirements, nominal, keep, variable_names, settings)
+    settings = dict(seed=int(seed), chunk_size=int(chunk_size), modes=kind_modes, n_chunks=len(sizes),
+                    track_modes=reference is not None)
+    return _reduce(kind, parts, quantities, requirements, nominal, keep, variable_names, settings, reference)
 
 
 def monte_carlo(system, n, tolerances, requirements=(), quantities=None, *, kind="real", static=None, f_hz=None,
                 seed=0, chunk_size=20_000, backend="inprocess", scheduler=None, client=None, n_workers=None,
-                processes=True, progress=False, keep_samples=None, max_samples=MAX_SWEEP_SAMPLES):
+                processes=True, progress=False, keep_samples=None, max_samples=MAX_SWEEP_SAMPLES, track_modes=True,
+                mac_threshold=MAC_THRESHOLD):
     """Monte Carlo over production tolerances of a mounting system.
+
+    Named modes (``frequency[z]``, ``decoupling[rz]``, ``roll``, ...) are
+    tracked by shape (default): each sampled mode carries the label of the
+    nominal mode it matches by the mass-weighted MAC with an optimal one-to-one
+    assignment (:mod:`activemount.sweep.tracking`), so two strongly coupled
+    modes do not trade labels between samples.  A nominal mode without a
+    match (MAC below ``mac_threshold``) is counted in ``mode_tracking``; its
+    quantities are NaN in that design and its requirements fail there.
 
     Parameters
     ----------
@@ -406,6 +506,12 @@ def monte_carlo(system, n, tolerances, requirements=(), quantities=None, *, kind
         Keep per-design values (default: when ``n <= 200000``; at most :data:`MAX_KEPT_SAMPLES`).
     max_samples : int
         Largest ``n`` accepted (default :data:`MAX_SWEEP_SAMPLES`); raise it for a longer run.
+    track_modes : bool
+        Track the named modes by shape against the nominal's (default); ``False``
+        labels each design's modes by their own largest KED (TRA share for roll).
+    mac_threshold : float
+        Smallest mass-weighted MAC of a tracked pair (default 0.5, above which the
+        match is the unique best of both modes).
 
     Returns
     -------
@@ -422,7 +528,7 @@ def monte_carlo(system, n, tolerances, requirements=(), quantities=None, *, kind
                                  f"({nominal.n_mounts}, 3) for the {nominal.n_mounts} mounts")
     res = _run("monte_carlo", _ToleranceSampler(nominal, tolerances), nominal, n, quantities, requirements, kind,
                static, seed, chunk_size, backend, scheduler, n_workers, progress, keep_samples, [], client=client,
-               processes=processes, max_samples=max_samples)
+               processes=processes, max_samples=max_samples, track_modes=bool(track_modes), mac_threshold=mac_threshold)
     res.settings["tolerances"] = dict(stiffness=np.asarray(tolerances.stiffness).tolist(),
                                       damping=np.asarray(tolerances.damping).tolist(),
                                       position_m=np.asarray(tolerances.position_m).tolist(),
