@@ -81,9 +81,12 @@ def test_reproducible_and_summary_without_samples_agrees():
     assert b.samples is None
     np.testing.assert_array_equal(a.probability, b.probability)
     np.testing.assert_array_equal(a.mean, b.mean)
-    # the reduction matches numpy on the kept samples
-    np.testing.assert_allclose(a.mean, a.samples.mean(axis=0), rtol=1e-12)
-    np.testing.assert_allclose(a.std, a.samples.std(axis=0, ddof=1), rtol=1e-6)
+    # the reduction matches numpy on the kept samples (NaN: a tracked mode without a match in that design,
+    # left out of that quantity's statistics only)
+    np.testing.assert_allclose(a.mean, np.nanmean(a.samples, axis=0), rtol=1e-12)
+    np.testing.assert_allclose(a.std, np.nanstd(a.samples, axis=0, ddof=1), rtol=1e-6)
+    assert np.sum(np.isnan(a.samples)) == sum(np.sum(np.isnan(a.values(f"{q}[{m}]")))
+                                              for q in ("frequency", "decoupling") for m in ("x", "y"))
     ok = (a.values("decoupling[rx]") >= 85.0) & (a.values("frequency[z]") <= 11.5)
     assert a.probability_all == pytest.approx(ok.mean(), abs=0)
     c = monte_carlo(s, 3000, tol, req, seed=6, chunk_size=700)
