@@ -12,5 +12,6 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".optimize": ["Constraint", "LayoutResult", "Objective", "ParetoFront", "check_constraint_set",
                   "optimize_layout"],
     ".robust": ["SweepResult", "Tolerances", "default_quantities", "monte_carlo", "sweep_layouts"],
+    ".tracking": ["ModeReference", "ModeTracking", "assign_modes", "mass_mac"],
     ".distributed": ["TextProgress", "run_chunks"],
 })

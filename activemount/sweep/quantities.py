@@ -20,7 +20,11 @@ name                          meaning                                           
 
 Named modes: a DOF name ``x, y, z, rx, ry, rz`` is the mode with the largest
 KED in that DOF; ``roll`` is the mode with the largest kinetic-energy share
-in rotation about the torque roll axis.
+in rotation about the torque roll axis.  With a ``reference``
+(:func:`evaluate_designs`; the Monte Carlo's default) a named mode is instead
+the sampled mode that the nominal mode of that name matches by shape
+(:mod:`activemount.sweep.tracking`), and its ``decoupling`` is that mode's KED
+in the DOF, which may then be below that of another mode.
 """
 
 from __future__ import annotations

@@ -4,8 +4,11 @@
 angles within production tolerances (e.g. +/-15 % on rates) and returns the
 distributions of natural frequencies, decoupling and any other
 :class:`~activemount.sweep.Quantity`, and the probability of meeting each
-requirement.  :func:`sweep_layouts` samples layout variants uniformly within
-the bounds of :class:`~activemount.sweep.Variable` objects.
+requirement.  Its named modes are tracked by shape against the nominal's
+(mass-weighted MAC, optimal one-to-one assignment; :mod:`activemount.sweep.tracking`),
+so coupled modes do not trade labels between samples.  :func:`sweep_layouts`
+samples layout variants uniformly within the bounds of
+:class:`~activemount.sweep.Variable` objects (largest-KED labels per design).
 
 Both run in chunks (see :mod:`activemount.sweep.distributed`): chunk ``i``
 draws its designs from ``numpy.random.SeedSequence(seed, spawn_key=(i,))``,
