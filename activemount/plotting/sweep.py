@@ -187,6 +187,8 @@ def plot_sweep_histograms(result, keys=None, bins=40):
             ax.set_title(key, fontsize=8)
         ax.set_xlabel(q.unit or "-", fontsize=8)
         ax.tick_params(labelsize=7)
+    lost = getattr(result, "n_unmatched", 0)
     fig.suptitle(f"{result.kind.replace('_', ' ')}: {result.n} designs; P(all requirements) = "
-                 f"{100 * result.probability_all:.1f} %", fontsize=10)
+                 f"{100 * result.probability_all:.1f} %" + (f"; {lost} unmatched modes (left out)" if lost else ""),
+                 fontsize=10)
     return fig
