@@ -10,6 +10,7 @@ problem under relabelling the sampled modes.
 
 import dataclasses
 import itertools
+import warnings
 
 import numpy as np
 import pytest
@@ -23,6 +24,7 @@ from activemount.sweep import Constraint, Quantity, Tolerances, monte_carlo
 from activemount.sweep.batch import MODE_NAMES, assemble_batch, designs_from_system, modes_batch
 from activemount.sweep.tracking import MAC_THRESHOLD, ModeReference, assign_modes, mass_mac
 from activemount.system import Mount, MountingSystem, Powertrain
+from activemount.system.modes import ModeAssignmentWarning
 
 from helpers import REPO
 
@@ -299,3 +301,17 @@ def test_shipped_bounce_probability_no_longer_loses_the_label_swaps():
         one = draws.take(slice(i, i + 1))
         got = ref.track(one, modes_batch(designs=one, kind="real", shapes=True))
         np.testing.assert_array_equal(got.index[0], ident)
+
+
+def test_a_repeated_nominal_frequency_is_warned_about():
+    """Equal rates along p and q of the centre mount: the nominal x and y modes share one eigenspace."""
+    s = rotated_spring_system()
+    centre = s.mounts[0]
+    els = (centre.elements[0], dataclasses.replace(centre.elements[1], k=centre.elements[0].k), centre.elements[2])
+    s = s.replace(mounts=(dataclasses.replace(centre, elements=els),) + tuple(s.mounts[1:]))
+    with pytest.warns(ModeAssignmentWarning, match="same frequency"):
+        monte_carlo(s, 20, Tolerances(stiffness=0.05), seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = monte_carlo(s, 20, Tolerances(stiffness=0.05), seed=0, track_modes=False)
+    assert not res.mode_tracking

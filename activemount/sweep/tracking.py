@@ -46,12 +46,14 @@ expected to have distinct modes.
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.optimize
 
 from ..errors import ParameterError
+from ..system.modes import ModeAssignmentWarning
 from ..validation import check, check_choice
 from .batch import MODE_NAMES, modes_batch
 
@@ -59,6 +61,9 @@ __all__ = ["MAC_THRESHOLD", "mass_mac", "assign_modes", "ModeReference", "ModeTr
 
 #: Smallest mass-weighted MAC of an assigned pair that counts as the same mode (see the module docstring).
 MAC_THRESHOLD = 0.5
+#: Relative frequency gap of two nominal modes below which they share an eigenspace to rounding (then their
+#: shapes are an arbitrary basis of it and tracking them is arbitrary: a warning).
+REPEATED_GAP = 1e-6
 
 
 def mass_mac(M, reference, shapes):
@@ -227,6 +232,15 @@ class ModeReference:
             raise ParameterError(f"mode tracking: the nominal system has not six oscillatory {kind} modes, so there "
                                  "is nothing to track the samples' modes against; track_modes=False labels each "
                                  "design's modes by their largest KED")
+        f = modes.natural_frequency_hz[0]
+        close = np.flatnonzero(np.diff(f) <= REPEATED_GAP * f[-1])
+        if close.size:
+            j = int(close[0])
+            warnings.warn(f"mode tracking: nominal modes {j + 1} and {j + 2} have the same frequency "
+                          f"({f[j]:.6g} Hz, e.g. a symmetric layout): their shapes are any basis of one eigenspace, "
+                          "so tracking them by shape is arbitrary and many samples may leave them unmatched; "
+                          "track_modes=False labels each design's modes by their largest KED",
+                          ModeAssignmentWarning, stacklevel=4)
         return cls(shapes=modes.shapes[0], index={m: int(modes.label_index(m)[0]) for m in MODE_NAMES},
                    frequency_hz=modes.natural_frequency_hz[0].copy(), kind=kind, threshold=float(threshold))
 
