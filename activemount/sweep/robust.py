@@ -212,6 +212,10 @@ def _chunk(sampler, quantities, requirements, kind, static, seed, index, n, keep
     return out
 
 
+def _designs(c):
+    return f"{c} design" + ("" if c == 1 else "s")
+
+
 @dataclass
 class SweepResult(Result):
     """Distributions of quantities over a sweep (Monte Carlo or layout variants).
@@ -295,12 +299,12 @@ class SweepResult(Result):
         swaps = {m: c for m, c in t["relabelled"].items() if c}
         if swaps:
             lines.append("  the largest-KED label would have named another mode for "
-                         + ", ".join(f"{m} in {c} designs ({100 * c / self.n:.2f} %)" for m, c in swaps.items()))
+                         + ", ".join(f"{m} in {_designs(c)} ({100 * c / self.n:.2f} %)" for m, c in swaps.items()))
         lost = {m: c for m, c in t["unmatched"].items() if c}
         if lost:
             lines.append("  UNMATCHED (no sampled mode resembles the nominal one; its quantities are left out of "
                          "the statistics there and its requirements count as failed): "
-                         + ", ".join(f"{m} in {c} designs" for m, c in lost.items()))
+                         + ", ".join(f"{m} in {_designs(c)}" for m, c in lost.items()))
         else:
             low = min(t["smallest_mac"].items(), key=lambda kv: kv[1], default=None)
             lines.append("  every mode matched in every valid design" +
