@@ -29,7 +29,9 @@ H-infinity (:func:`hinf_lmi`), two solves:
    two LMIs in ``X`` (``R``) and ``Y`` (``S``) alone (on the null spaces of
    ``[B2^T, D12^T]`` and ``[C2, D21]``) and the coupling ``[[X, I], [I, Y]]
    >= 0`` (Boyd, El Ghaoui, Feron & Balakrishnan 1994, the elimination
-   lemma).  It is solved in the plant's own (time-scaled) coordinates: the
+   lemma), non-strict (the same infimum; near the optimum ``X`` and ``Y``
+   grow without bound, so a strictness margin would move the level by far
+   more than its size).  It is solved in the plant's own (time-scaled) coordinates: the
    earlier balancing solve before it took 144 iterations on the 24-state
    plant and stopped at a level of 4.41 where 1.86 is the optimum, and a
    diagonal scaling from the plant's Gramians, tried in its place, ended the
