@@ -44,6 +44,7 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".io.design": ["load_design", "run_design", "register_plant_factory"],
     ".io.stiffness": ["read_stiffness_data", "write_stiffness_data"],
     ".io.profile": ["read_profile", "realistic_profile"],
+    ".io.shipped": ["copy_examples"],
     ".io.fmu.export": ["export_fmu"],
     ".io.matlab": ["export_mat"],
     ".study": ["run_study"],

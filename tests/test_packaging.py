@@ -19,8 +19,14 @@ def test_every_package_folder_is_listed():
 
 
 def test_shipped_folders_are_package_data():
+    from activemount.io.shipped import SHIPPED_KINDS, SHIPPED_PATTERNS
+
     cfg = _config()
-    for kind, pattern in (("systems", "*.toml"), ("designs", "*.toml"), ("data", "*.csv")):
+    assert set(SHIPPED_KINDS) == set(SHIPPED_PATTERNS) == {"systems", "designs", "data", "notebooks"}
+    for kind, pattern in SHIPPED_PATTERNS.items():
         pkg = f"activemount._shipped.{kind}"
         assert cfg["package-dir"][pkg] == kind and cfg["package-data"][pkg] == [pattern]
+        assert pkg in cfg["packages"], f"{pkg} is not listed in [tool.setuptools] packages"
         assert any((REPO / kind).glob(pattern)), f"no {pattern} under {kind}/"
+    shipped = {p for p in cfg["packages"] if p.startswith("activemount._shipped.")}
+    assert shipped == {f"activemount._shipped.{k}" for k in SHIPPED_KINDS}, "every _shipped package is a kind"

@@ -35,10 +35,12 @@ EXIT_TERMINATED = 143
 DESCRIPTION = ("Passive and active engine mounts and 6-DOF powertrain mounting systems: modes and decoupling, "
                "transmitted forces, controller design, layout optimisation and robustness sweeps. Start with "
                "'activemount study' (a full report on the shipped powertrain with an active mount) or "
-               "'activemount study SYSTEM.toml'; 'activemount COMMAND --help' describes each command.")
+               "'activemount study SYSTEM.toml'; 'activemount examples DIR' copies the shipped systems, designs, "
+               "data and notebooks for editing; 'activemount COMMAND --help' describes each command.")
 
 #: Modules (relative to this package) that each register one or more commands.
-COMMAND_MODULES = ["stiffness", "system", "fit", "design", "study", "simulate", "sweep", "control", "export"]
+COMMAND_MODULES = ["stiffness", "system", "fit", "design", "study", "simulate", "sweep", "control", "export",
+                   "examples"]
 
 
 class _Parser(argparse.ArgumentParser):

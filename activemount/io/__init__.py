@@ -15,7 +15,8 @@ turns files into their objects and back:
 * :mod:`~activemount.io.control`: engine-order control specifications;
 * :mod:`~activemount.io.stiffness`: measured ``K(f, X)`` CSV files;
 * :mod:`~activemount.io.profile`: displacement-profile CSV files;
-* :mod:`~activemount.io.shipped`: the systems, designs and data that ship with the package;
+* :mod:`~activemount.io.shipped`: the systems, designs, data and notebooks that ship with the package,
+  and the user's editable copy of them (:func:`~activemount.io.shipped.copy_examples`);
 * :mod:`~activemount.io.fmu`: FMI 2.0 FMUs of mount blocks, the nonlinear mount, plants and closed loops;
 * :mod:`~activemount.io.matlab`: A, B, C, D and signal names in a MATLAB ``.mat`` file;
 * :mod:`~activemount.io.exports`: the model argument of both exports resolved, the signals' units.
@@ -34,7 +35,8 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".control": ["load_control_spec", "ControlSpec"],
     ".stiffness": ["read_stiffness_data", "write_stiffness_data"],
     ".profile": ["read_profile", "realistic_profile"],
-    ".shipped": ["shipped_dir", "shipped_file", "resolve_system", "DEFAULT_SYSTEM"],
+    ".shipped": ["shipped_dir", "shipped_file", "shipped_files", "resolve_system", "DEFAULT_SYSTEM", "copy_examples",
+                 "display_path", "is_installed_copy"],
     ".fmu.export": ["export_fmu", "FmuExport"],
     ".matlab": ["export_mat"],
     ".exports": ["exportable", "design_closed_loop"],
