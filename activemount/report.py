@@ -394,7 +394,10 @@ def build_sections(res, files):
     S.append(("h1", f"Mounting-system study: {sysd['name']}"))
     if sysd["description"]:
         S.append(("p", sysd["description"] + "."))
-    shipped = " (shipped with activemount)" if sysd["shipped"] else ""
+    about = ["shipped with activemount"] if sysd["shipped"] else []
+    if sysd["file_note"]:
+        about.append(sysd["file_note"])
+    shipped = f" ({'; '.join(about)})" if about else ""
     S.append(("p", f"System file `{sysd['file']}`{shipped}; {sysd['n_mounts']} mounts ({', '.join(sysd['mounts'])}); "
                    f"powertrain {sysd['mass_kg']:g} kg; active inputs: {', '.join(sysd['active_inputs']) or 'none'}; "
                    f"plant states: {sysd['plant_states'] if sysd['plant_states'] is not None else 'not realizable'}. "

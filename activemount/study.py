@@ -54,7 +54,7 @@ import numpy as np
 
 from . import __version__
 from .errors import ActiveMountError, ParameterError
-from .io.shipped import resolve_system, shipped_dir
+from .io.shipped import display_path, is_installed_copy, resolve_system, shipped_dir, source_note
 from .io.system import load_system
 from .results import dumps, json_safe
 from .system.assembly import STANDARD_GRAVITY
@@ -682,6 +682,8 @@ class _Plan:
     objective_how: str
     notes: list
     description: str = ""
+    given: object = None
+    """What the user gave for the system (``None``: the default), for naming the file in the report."""
 
 
 def _plan(system, out_dir, *, torque_nm, band_hz, f_max_hz, static_torque_nm, requirements, designs):
@@ -692,6 +694,9 @@ def _plan(system, out_dir, *, torque_nm, band_hz, f_max_hz, static_torque_nm, re
     sysobj = load_system(path)  # fails here, before any work, on a bad file
     data = read_toml(path, what="system file")
     req = load_requirements(requirements) if requirements is not None else requirements_from_dict(data, str(path))
+    if req is not None:  # validated: from here on named as the report names files (no local absolute paths)
+        req = dataclasses.replace(req, source=display_path(path, system) if requirements is None else
+                                  display_path(requirements, requirements))
     if static_torque_nm is None:
         static_torque_nm = req.static.torque_nm if req is not None and req.static is not None else \
             DEFAULT_STATIC_TORQUE_NM
@@ -705,7 +710,8 @@ def _plan(system, out_dir, *, torque_nm, band_hz, f_max_hz, static_torque_nm, re
     folder = _OutputFolder(out_dir)
     folder.check()
     return _Plan(path=Path(path), system=sysobj, settings=settings, requirements=req, designs=plan, folder=folder,
-                 objective=objective, objective_how=how, notes=notes, description=data.get("description", ""))
+                 objective=objective, objective_how=how, notes=notes, description=data.get("description", ""),
+                 given=system)
 
 
 def _system_info(plan):
@@ -716,7 +722,9 @@ def _system_info(plan):
     except ActiveMountError:
         pass
     shipped = plan.path.resolve().parent == shipped_dir("systems").resolve()
-    return dict(name=s.name, file=str(plan.path), shipped=shipped, description=plan.description,
+    return dict(name=s.name, file=display_path(plan.path, plan.given), shipped=shipped,
+                installed_copy=is_installed_copy(plan.path), file_note=source_note(plan.path, plan.given),
+                description=plan.description,
                 n_mounts=len(s.mounts), mounts=s.mount_names, dof=s.dof_names,
                 active_inputs=[u for u, _ in s.active_inputs], plant_states=plant_states,
                 mass_kg=float(s.powertrain.mass))

@@ -62,6 +62,28 @@ REPO = Path(__file__).resolve().parents[1]
 SYSTEMS = sorted((REPO / "systems").glob("*.toml"))
 
 
+def installed_package(root, monkeypatch):
+    """Make :mod:`activemount.io.shipped` see a wheel's layout: the package at ``root/site-packages/activemount``
+    with the shipped files as package data under ``_shipped/<kind>/`` and no checkout beside it.  Returns that
+    package folder."""
+    import shutil
+    import tomllib
+
+    from activemount.io import shipped
+
+    cfg = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]
+    pkg = Path(root) / "site-packages" / "activemount"
+    for name, folder in cfg["package-dir"].items():
+        if name.startswith("activemount._shipped."):
+            target = pkg / "_shipped" / name.rsplit(".", 1)[1]
+            target.mkdir(parents=True)
+            for pattern in cfg["package-data"][name]:
+                for p in (REPO / folder).glob(pattern):
+                    shutil.copyfile(p, target / p.name)
+    monkeypatch.setattr(shipped, "_PKG", pkg)
+    return pkg
+
+
 # ----------------------------------------------------------------- small systems
 def symmetric_system(m=100.0, I=(5.0, 4.0, 3.0), a=0.3, b=0.2, h=0.1, k=(1e5, 2e5, 3e5), c=(0, 0, 0)):
     pt = Powertrain(mass=m, inertia=np.diag(I))

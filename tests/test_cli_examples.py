@@ -5,8 +5,8 @@ installed package's copies are told apart and named."""
 from __future__ import annotations
 
 import json
+import os
 import re
-import shutil
 import tomllib
 from pathlib import Path
 
@@ -15,7 +15,7 @@ import pytest
 import activemount as am
 from activemount.io import shipped
 
-from helpers import REPO, assert_one_line_error, run_cli
+from helpers import REPO, assert_one_line_error, installed_package, run_cli
 
 
 def _package_data():
@@ -155,13 +155,8 @@ def test_the_copies_work_from_the_examples_folder(tmp_path):
 # ----------------------------------------------------------------- the installed package's copies
 @pytest.fixture
 def installed(tmp_path, monkeypatch):
-    """activemount.io.shipped as in a wheel: the package under site-packages, no checkout beside it."""
-    pkg = tmp_path / "site-packages" / "activemount"
-    for kind, files in SHIPPED.items():
-        (pkg / "_shipped" / kind).mkdir(parents=True)
-        for p in files:
-            shutil.copyfile(p, pkg / "_shipped" / kind / p.name)
-    monkeypatch.setattr(shipped, "_PKG", pkg)
+    """activemount.io.shipped as in a wheel, the working directory an empty folder."""
+    pkg = installed_package(tmp_path, monkeypatch)
     work = tmp_path / "work"
     work.mkdir()
     monkeypatch.chdir(work)
@@ -175,6 +170,8 @@ def test_installed_copies_are_named_without_the_machines_paths(installed):
     assert shipped.is_installed_copy(path)
     assert shipped.display_path(path) == "<installed activemount>/systems/powertrain_1active_3passive.toml"
     assert shipped.display_path(path, given=None) == shipped.display_path(path, given="powertrain_1active_3passive")
+    assert shipped.source_note(path) == ("this is the installed package's copy of systems/powertrain_1active_3passive"
+                                         ".toml; run `activemount examples DIR` for an editable copy")
     mine = Path("mine.toml").absolute()
     assert not shipped.is_installed_copy(mine) and shipped.display_path(mine) == "mine.toml"
     elsewhere = installed.parents[1] / "elsewhere.toml"  # outside the working directory: as the user gave it
@@ -184,13 +181,13 @@ def test_installed_copies_are_named_without_the_machines_paths(installed):
 def test_an_examples_folder_is_preferred_to_the_installed_copies(installed):
     written = am.copy_examples("ex")
     assert not any(shipped.is_installed_copy(p) for p in written)
-    import os
-
     os.chdir("ex")  # monkeypatch.chdir in the fixture restores the working directory
     assert shipped.resolve_system(None) == Path("systems/powertrain_1active_3passive.toml")
     assert shipped.resolve_system("transverse_4mount") == Path("systems/transverse_4mount.toml")
     assert shipped.resolve_system("transverse_4mount.toml") == Path("systems/transverse_4mount.toml")
     assert shipped.display_path(shipped.resolve_system(None)) == "systems/powertrain_1active_3passive.toml"
+    assert "working directory's systems/ folder" in shipped.source_note(shipped.resolve_system(None))
+    assert shipped.source_note(Path("systems/transverse_4mount.toml"), given="systems/transverse_4mount.toml") is None
     # a system the examples folder lacks still comes from the installed package
     Path("systems/pendulum_3mount.toml").unlink()
     assert shipped.is_installed_copy(shipped.resolve_system("pendulum_3mount"))

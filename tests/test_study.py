@@ -7,6 +7,7 @@ import os
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ import pytest
 import activemount as am
 from activemount.study import SCHEMA_PATH, run_study
 
-from helpers import BAD, REPO, run_cli
+from helpers import BAD, REPO, installed_package, run_cli
 
 PROMISED = {"report.md", "report.html", "results.json", "ked.png", "decoupling.png", "forces_passive.png",
             "active_control.png", "engine_orders.png"}
@@ -436,8 +437,8 @@ def _comparable(data):
     data = json.loads(json.dumps(data))
     for k in ("run_id", "file_sha256"):
         data.pop(k)
-    data["system"].pop("file")
-    data["system"].pop("shipped")  # whether the file is the shipped one: the report says so
+    for k in ("file", "shipped", "installed_copy", "file_note"):  # which file, and where it came from
+        data["system"].pop(k)
     if data["requirements"] is not None:
         data["requirements"].pop("source")  # the system file's path: its requirements are in it
     for c in data["controllers"]:
@@ -682,3 +683,99 @@ def test_mode_assignment_margin_is_reported(default_study):
     np.testing.assert_allclose([m["assignment_margin"] for m in cx["modes"]], ref.assignment_margin, rtol=1e-12)
     md = (default_study.out_dir / "report.md").read_text()
     assert "| MAC to real mode | margin |" in md and "Smallest margin" in md
+
+
+# ----------------------------------------------------------------- which system file, named how
+def _no_local_paths(folder, *paths):
+    """The report, the HTML and results.json of a study folder name none of ``paths`` (absolute, resolved too)."""
+    paths = [p for p in paths if len(p.resolve().parts) > 2]  # not a home folder of "/" or "/root"-like "/x"
+    assert paths
+    for name in ("report.md", "report.html", "results.json"):
+        text = (folder / name).read_text()
+        for p in paths:
+            for form in {str(p), str(p.resolve())}:
+                assert form not in text, f"{name} carries the local path {form}"
+
+
+def test_the_default_study_names_its_file_relative_to_the_working_directory(default_study):
+    sysd = default_study.results["system"]
+    md = (default_study.out_dir / "report.md").read_text()
+    assert sysd["shipped"] and not sysd["installed_copy"]
+    assert default_study.results["requirements"]["source"] == sysd["file"]
+    if Path.cwd().resolve() == REPO:  # the suite run from the checkout: its systems/ holds the default
+        assert sysd["file"] == "systems/powertrain_1active_3passive.toml"
+        assert "working directory's systems/ folder" in sysd["file_note"]
+        assert "System file `systems/powertrain_1active_3passive.toml` (shipped with activemount; the default" in md
+    else:  # from elsewhere: the checkout's file, named without its absolute path
+        assert sysd["file"] == "<activemount source>/systems/powertrain_1active_3passive.toml"
+        assert sysd["file_note"] is None and f"System file `{sysd['file']}` (shipped with activemount)" in md
+    _no_local_paths(default_study.out_dir, REPO)
+
+
+@pytest.mark.timeout(600)
+def test_a_study_of_an_edited_examples_copy_follows_the_edit(default_study, tmp_path, monkeypatch, capsys):
+    # the user's workflow: an editable copy, the mass changed in it, `activemount study` with no argument there
+    ratio = 1.25
+    monkeypatch.chdir(tmp_path)
+    rc, _out, err = run_cli(capsys, "examples", "ex")
+    assert rc == 0, err
+    monkeypatch.chdir(tmp_path / "ex")
+    edited = Path("systems/powertrain_1active_3passive.toml")
+    text = edited.read_text()
+    assert text.count("mass = 139.5\n") == 1
+    edited.write_text(text.replace("mass = 139.5\n", f"mass = {139.5 * ratio!r}\n"))
+    rc, out, err = run_cli(capsys, "study", "--out", "s", "--quiet")
+    assert rc == 0, err
+    assert out.splitlines()[0] == "powertrain_1active_3passive: study written to s/"
+    assert out.splitlines()[1].startswith("  system file systems/powertrain_1active_3passive.toml (the default system")
+    assert "  s/report.html" in out.splitlines() and str(tmp_path) not in out
+    data = json.loads(Path("s/results.json").read_text())
+    sysd = data["system"]
+    assert sysd["file"] == "systems/powertrain_1active_3passive.toml" and not sysd["shipped"]
+    assert not sysd["installed_copy"] and sysd["mass_kg"] == 139.5 * ratio
+    # static deflection of a linear system: the weight case scales with the mass, the torque's part does not
+    new = {c["name"]: c for c in data["static_deflection"]["cases"]}
+    old = {c["name"]: c for c in default_study.results["static_deflection"]["cases"]}
+    for n, o in zip(new["weight"]["per_mount"], old["weight"]["per_mount"]):
+        np.testing.assert_allclose(n["deflection_m"], ratio * np.array(o["deflection_m"]), rtol=1e-9, atol=1e-15)
+    for n, o, w in zip(new["weight + torque"]["per_mount"], old["weight + torque"]["per_mount"],
+                       old["weight"]["per_mount"]):
+        np.testing.assert_allclose(n["deflection_m"], np.array(o["deflection_m"]) + (ratio - 1) * np.array(
+            w["deflection_m"]), rtol=1e-9, atol=1e-15)
+    assert new["weight"]["largest_deflection_m"] == pytest.approx(ratio * old["weight"]["largest_deflection_m"],
+                                                                 rel=1e-9)
+    md = Path("s/report.md").read_text()
+    assert "System file `systems/powertrain_1active_3passive.toml` (the default system" in md
+    assert f"powertrain {139.5 * ratio:g} kg" in md
+    assert "<code>systems/powertrain_1active_3passive.toml</code>" in Path("s/report.html").read_text()
+    _no_local_paths(Path("s"), tmp_path, Path.home())
+
+
+@pytest.mark.timeout(600)
+def test_a_study_of_the_installed_copy_says_so_and_how_to_edit(default_study, tmp_path, monkeypatch, capsys):
+    jsonschema = pytest.importorskip("jsonschema")
+    pkg = installed_package(tmp_path, monkeypatch)
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)  # no systems/ here: the default is the installed package's copy
+    rc, out, err = run_cli(capsys, "study", "--out", "s", "--quiet")
+    assert rc == 0, err
+    note = ("this is the installed package's copy of systems/powertrain_1active_3passive.toml; run `activemount "
+            "examples DIR` for an editable copy")
+    assert out.splitlines()[1] == f"  system file <installed activemount>/systems/powertrain_1active_3passive.toml " \
+        f"({note})"
+    data = json.loads(Path("s/results.json").read_text())
+    jsonschema.validate(data, json.loads(SCHEMA_PATH.read_text()))
+    sysd = data["system"]
+    assert sysd["installed_copy"] and sysd["shipped"] and sysd["file_note"] == note
+    assert sysd["file"] == data["requirements"]["source"] == \
+        "<installed activemount>/systems/powertrain_1active_3passive.toml"
+    md = Path("s/report.md").read_text()
+    assert f"System file `<installed activemount>/systems/powertrain_1active_3passive.toml` (shipped with " \
+        f"activemount; {note})" in md
+    assert "&lt;installed activemount&gt;/systems/powertrain_1active_3passive.toml" in \
+        Path("s/report.html").read_text()
+    _no_local_paths(Path("s"), pkg, tmp_path, Path.home())
+    assert str(pkg) not in out and str(tmp_path) not in out
+    # the same physics as the checkout's file
+    assert data["static_deflection"] == default_study.results["static_deflection"]

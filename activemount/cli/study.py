@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 
 #: The system studied when none is given (``activemount.io.shipped.DEFAULT_SYSTEM``).
 DEFAULT_SYSTEM = "powertrain_1active_3passive"
@@ -19,7 +20,9 @@ def add_parser(sub):
         "against the limits) and engine orders (force against engine speed: passive, the bound, converged "
         "filtered-x LMS, each controller), written to DIR as report.md, report.html, PNG plots and results.json.")
     p.add_argument("system", nargs="?", default=None, metavar="SYSTEM.toml",
-                   help=f"system file or shipped system name (default: {DEFAULT_SYSTEM})")
+                   help=f"system file, or a system name looked up in ./systems/ and then among the shipped systems "
+                   f"(default: {DEFAULT_SYSTEM}, found so: a checkout's or an 'activemount examples' copy's "
+                   "systems/ folder comes before the installed package's copy); the report names the file used")
     p.add_argument("--out", default="activemount-study", metavar="DIR",
                    help="output folder, new or holding a previous study, replaced only when the new study is "
                    "complete (default activemount-study)")
@@ -55,9 +58,13 @@ def run(args):
     except KeyboardInterrupt:
         sys.stderr.write(f"activemount: interrupted; {args.out} is as it was before this study\n")
         return 130
+    from ..io.shipped import display_path
+
     r = res.results
     w = sys.stdout.write
-    w(f"{r['system']['name']}: study written to {res.out_dir}/\n")
+    w(f"{r['system']['name']}: study written to {display_path(res.out_dir, args.out)}/\n")
+    w(f"  system file {r['system']['file']}" + (f" ({r['system']['file_note']})" if r["system"]["file_note"] else "")
+      + "\n")
     c = r["modes"]["complex"]["modes"]
     w("  natural frequencies (Hz): " + ", ".join(f"{m['natural_frequency_hz']:.2f}" for m in c) + "\n")
     d = r["decoupling"]
@@ -100,5 +107,5 @@ def run(args):
         w(f"  engine order {o['order']:g} at {'/'.join(f'{v:.0f}' for v in speeds)} rpm, reduction against passive "
           "(+ = less force): " + ("; ".join(parts) or "passive only") + "\n")
     for name in sorted(res.files):
-        w(f"  {res.files[name]}\n")
+        w(f"  {display_path(res.files[name], Path(args.out) / name)}\n")
     return 0

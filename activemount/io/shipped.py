@@ -25,7 +25,7 @@ from pathlib import Path
 from ..errors import ParameterError
 
 __all__ = ["DEFAULT_SYSTEM", "SHIPPED_KINDS", "SHIPPED_PATTERNS", "INSTALLED_LABEL", "resolve_system", "shipped_dir",
-           "shipped_file", "shipped_files", "is_installed_copy", "display_path", "copy_examples"]
+           "shipped_file", "shipped_files", "is_installed_copy", "display_path", "source_note", "copy_examples"]
 
 #: Name of the default system of ``activemount study``.
 DEFAULT_SYSTEM = "powertrain_1active_3passive"
@@ -225,6 +225,40 @@ def display_path(path, given=None):
             if full.parent == folder:
                 return f"<activemount source>/{kind}/{full.name}"
     return str(p if given is None else given)
+
+
+def source_note(path, given=None):
+    """Where a system file came from, when the user did not type its path: one sentence, or ``None``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file :func:`resolve_system` returned.
+    given : str or Path, optional
+        What the user gave (``None``: the default system).
+
+    Returns
+    -------
+    str or None
+        For the installed package's copy: that it is, and how to get an
+        editable one (``activemount examples DIR``); for a file found by name
+        in the working directory's ``systems/`` folder: that it was found
+        there, before the installed package's copies; else ``None``.
+
+    Examples
+    --------
+    >>> source_note("my_system.toml", given="my_system.toml") is None
+    True
+    """
+    p = Path(path)
+    if is_installed_copy(p):
+        rel = p.resolve().relative_to(_installed_root()).as_posix()
+        return f"this is the installed package's copy of {rel}; run `activemount examples DIR` for an editable copy"
+    if (given is None or Path(given) != p) and not p.is_absolute() and p.parts[:1] == ("systems",):
+        what = f"the default system {DEFAULT_SYSTEM}" if given is None else f"the system named {str(given)!r}"
+        return (f"{what}, found in the working directory's systems/ folder, which comes before the installed "
+                "package's copies")
+    return None
 
 
 def _write_new(path, data):
