@@ -61,6 +61,7 @@ def test_top_level_help_describes_the_package(capsys):
     assert "mounting systems" in out and "activemount study" in out and "Command line:" not in out
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_commands_that_build_no_plant_import_no_python_control(tmp_path):
     # real modes, robustness sweeps and layout optimisation work on constant-rate matrices; python-control

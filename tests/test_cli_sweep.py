@@ -46,6 +46,7 @@ def test_optimize_pareto_spec(tmp_path, capsys):
     assert rc == 0 and len(out["pareto"]["values"]) >= 3 and png.stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_sweep_shipped_spec(tmp_path, capsys):
     png = tmp_path / "hist.png"
     rc = main(["sweep", str(DESIGNS / "robustness_sweep.toml"), "--samples", "3000", "--json", "--png", str(png)])

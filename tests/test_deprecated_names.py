@@ -504,6 +504,7 @@ def test_stiffness_data_write_csv_warns_and_writes_what_the_io_writer_writes(mea
 
 
 # ------------------------------------------------- subpackages and modules as attributes
+@pytest.mark.slow
 def test_every_subpackage_and_public_module_is_an_attribute_of_its_package():
     # in a fresh interpreter, before anything else is imported: the package's lazy table (its dir()) lists the
     # child, and the attribute is the module; `import activemount; activemount.cli` was an AttributeError

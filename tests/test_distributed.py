@@ -23,6 +23,7 @@ def _square(x):
     return x * x
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(90)
 def test_dask_local_cluster_equals_inprocess():
     s = am.load_system(SYSTEM)

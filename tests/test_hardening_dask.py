@@ -117,6 +117,7 @@ def test_refused_port_fails_fast(tmp_path, monkeypatch, capsys, refused_port):
               bound_s=BOUND_S)
 
 
+@pytest.mark.slow
 def test_open_port_that_is_not_a_scheduler_fails_within_the_timeout(tmp_path, monkeypatch, capsys, silent_port):
     monkeypatch.chdir(tmp_path)
     bad_input(capsys, tmp_path, "sweep", SWEEP, "--samples", "10", "--no-progress", "--scheduler",

@@ -69,6 +69,7 @@ def test_special_files_in_every_command(tmp_path, monkeypatch, capsys, command, 
     bad_input(capsys, work, *argv(_special(tmp_path, kind)), match=match, bound_s=30)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command, argv", [r for r in READERS if r[0] in ("modes", "fit", "simulate-profile")],
                          ids=["modes", "fit", "simulate-profile"])
 def test_a_named_pipe_never_blocks_a_process(tmp_path, command, argv):

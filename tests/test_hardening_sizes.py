@@ -95,6 +95,7 @@ def test_simulation_size_is_estimated_before_allocating(call, match):
         call()
 
 
+@pytest.mark.slow
 def test_simulation_just_within_the_limit_is_accepted():
     dt = 1.0 / (MAX_SIMULATION_SAMPLES - 1)
     r = simulate(MOUNT_D, step_excitation(0, 1, 0.01), 1.0, dt=dt)
@@ -129,6 +130,7 @@ def test_chunked_frf_equals_the_frf_in_one_piece(monkeypatch, method):
     assert list(parts.output_labels) == ["x", "engine_Fr"]
 
 
+@pytest.mark.slow
 def test_hang_cases_end_within_the_bound_as_a_process(tmp_path):
     # The cases that hung before, as real processes: each ends in a few seconds with one line.
     for argv in (["simulate", "--sine", "1", "1e6"], ["simulate", "--step", "0", "1", "--t-end", "1e6"],

@@ -186,6 +186,7 @@ def _gone(pid, within_s=10.0):
     return False
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig, status, words", [(signal.SIGTERM, 143, "terminated (SIGTERM)"),
                                                  (signal.SIGINT, 130, "interrupted")], ids=["sigterm", "sigint"])
 def test_signals_stop_the_solver_child_and_print_one_line(tmp_path, sig, status, words):
@@ -197,6 +198,7 @@ def test_signals_stop_the_solver_child_and_print_one_line(tmp_path, sig, status,
     assert _gone(child), f"solver child {child} still running"
 
 
+@pytest.mark.slow
 def test_auto_design_ends_within_its_one_timeout(tmp_path):
     # Both routes hang: with timeout_s = 3 the whole design (Riccati, then the LMI fallback) ends near 3 s.
     t0 = time.monotonic()

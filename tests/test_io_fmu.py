@@ -200,6 +200,7 @@ class HeldExcitation(Excitation):
 
 
 # ------------------------------------------------------------------ modelDescription.xml
+@pytest.mark.slow
 @pytest.mark.parametrize("key", [*LINEAR, "nonlinear"])
 def test_fmpy_validation_reports_no_problems_and_the_description_names_signals_units_and_source(built, key):
     res, spec = built(key)
@@ -237,6 +238,7 @@ def test_fmpy_validation_reports_no_problems_and_the_description_names_signals_u
 
 
 # ------------------------------------------------------------------ linear blocks
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["step", "sine"])
 @pytest.mark.parametrize("key", list(LINEAR))
 def test_linear_fmu_with_held_inputs_equals_the_exact_zero_order_hold_response(built, key, kind):
@@ -378,6 +380,7 @@ class _model_exchange:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("key", list(LINEAR))
 def test_linear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built, key):
     # An importer that integrates the FMU at its DefaultExperiment tolerance (fmpy reads it when given no
@@ -405,6 +408,7 @@ NONLINEAR_CASES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
 def test_nonlinear_fmu_with_held_inputs_equals_activemount_simulate(built, case):
     # Same held input in both: fmpy's model exchange (CVode, rtol 1e-11) and co-simulation (the FMU's
@@ -431,6 +435,7 @@ def test_nonlinear_fmu_with_held_inputs_equals_activemount_simulate(built, case)
     assert np.max(np.abs(cs[0] - F_cs)) < 1e-5 * peak_F
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
 def test_nonlinear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built, case):
     # As for the linear FMUs, at the accuracy the docs state for the nonlinear model in model exchange,

@@ -64,6 +64,7 @@ def test_notebook_opens_with_what_it_studies_and_its_source(path):
         f"{path.name}: the first cell must cite a source of docs/references.md ([Key] or author and year)"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 @pytest.mark.timeout(NOTEBOOK_TIMEOUT_S)
 def test_notebook_executes(path, tmp_path, monkeypatch):

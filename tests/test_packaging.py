@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import tomllib
 
+import pytest
+
 from helpers import REPO
 
 
@@ -32,6 +34,7 @@ def test_shipped_folders_are_package_data():
     assert shipped == {f"activemount._shipped.{k}" for k in SHIPPED_KINDS}, "every _shipped package is a kind"
 
 
+@pytest.mark.slow
 def test_no_exported_name_is_rebound_by_importing_a_submodule():
     # Importing a submodule sets the package attribute of that name to the module: an exported function
     # named like a submodule (``synthesis.lqg`` once) would then depend on what was imported before.

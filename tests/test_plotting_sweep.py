@@ -21,7 +21,8 @@ def _result(constraints, values, initial):
 def _span(ax):
     """x-extent of the shaded allowed range of one row."""
     (patch,) = ax.patches
-    box = patch.get_bbox()  # a Rectangle or a Polygon, in data units along x
+    # axvspan's patch is a Polygon (matplotlib < 3.9) or a Rectangle; its path's extent is in data units along x
+    box = patch.get_path().get_extents(patch.get_patch_transform())
     return box.x0, box.x1
 
 

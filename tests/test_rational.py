@@ -104,6 +104,7 @@ def test_a_rational_stiffness_is_recovered_exactly_at_its_own_order():
     np.testing.assert_allclose(e.static_stiffness, MOUNT_D.static_stiffness, rtol=1e-8)
 
 
+@pytest.mark.slow
 def test_noisy_data_is_fitted_to_the_noise_not_beyond():
     rng = np.random.default_rng(16)
     K = fractional_hydraulic(F_BAND)

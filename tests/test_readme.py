@@ -55,6 +55,7 @@ def test_the_readme_has_snippets_and_commands():
     assert len(_fenced("python")) >= 7 and len(_fenced("toml")) >= 2 and len(_commands()) >= 15
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(900)
 def test_python_snippets_run_as_written(scratch):
     import matplotlib.pyplot as plt
@@ -83,6 +84,7 @@ def test_toml_snippets_are_the_system_file_parts_they_show():
         "5 <= frequency of mode z <= 7 Hz"]
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(1500)
 def test_commands_run_as_written(scratch, capsys):
     lines = _commands()
@@ -107,6 +109,7 @@ def test_commands_run_as_written(scratch, capsys):
     assert (scratch / "optimised-study" / "results.json").is_file()
 
 
+@pytest.mark.slow
 def test_what_the_install_commands_rely_on():
     pyproject = tomllib.loads((REPO / "pyproject.toml").read_text())
     assert pyproject["project"]["scripts"]["activemount"] == "activemount.cli:main"

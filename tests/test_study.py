@@ -40,6 +40,7 @@ def _manifest_holds(folder):
     return data
 
 
+@pytest.mark.slow
 def test_writes_every_promised_file(default_study):
     files = {p.name for p in default_study.out_dir.iterdir()}
     assert PROMISED == files
@@ -222,6 +223,7 @@ def test_distinct_controllers_are_kept_apart(default_study):
     assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_identical_designs_are_designed_once_merged_and_said_so(tmp_path, monkeypatch):
     import activemount.study as study
@@ -253,6 +255,7 @@ def test_identical_designs_are_designed_once_merged_and_said_so(tmp_path, monkey
     assert len(calls) == 2
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_generic_designs_judge_every_transmitted_force_over_the_default_band(tmp_path):
     # an active mount no shipped design names: generic designs, whose objective is every transmitted force
@@ -269,6 +272,7 @@ def test_generic_designs_judge_every_transmitted_force_over_the_default_band(tmp
     assert r["engine_orders"]["objective"] == a["objective"]
 
 
+@pytest.mark.slow
 def test_band_and_objective_are_stated_and_follow_the_options(tmp_path):
     # --band-hz given: every line on that band, said so; the objective stays the designs'
     r = run_study(DEFAULT, tmp_path / "g", band_hz=(20.0, 40.0), designs=[REPO / "designs" / "powertrain_h2.toml"],
@@ -391,6 +395,7 @@ def _softer_front(tmp_path):
     return p
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_design_file_is_synthesised_on_the_system_given(tmp_path):
     # The shipped H-infinity design was written for the default system; studied with a softer front mount,
@@ -447,6 +452,7 @@ def _comparable(data):
     return data
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tmp_path, monkeypatch):
     import activemount.study as study
@@ -522,6 +528,7 @@ def test_requirements_file_is_checked_with_pass_and_fail(tmp_path, capsys):
     assert "| 5 <= frequency of mode z <= 7 Hz |" in md and ("FAIL" in md or "pass" in md)
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(300)
 @pytest.mark.parametrize("starts", [1, 2])
 def test_optimised_system_file_is_studied_against_the_optimisation_constraints(tmp_path, capsys, starts):
@@ -606,6 +613,7 @@ def test_folder_holding_other_files_is_refused_before_work(tmp_path, capsys):
     assert [p.name for p in out.iterdir()] == ["notes.txt"]
 
 
+@pytest.mark.slow
 def test_a_study_replaces_a_previous_one_completely(tmp_path):
     out = tmp_path / "s"
     first = run_study(REPO / "systems" / "transverse_4mount.toml", out, quiet=True).results
@@ -672,6 +680,7 @@ def _study_process(out, system="powertrain_1active_3passive"):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_two_concurrent_studies_into_one_folder_never_mix_files(tmp_path):
     out = tmp_path / "s"
@@ -697,6 +706,7 @@ def _wait_for(cond, proc, timeout=300.0):
         time.sleep(0.05)
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_a_killed_study_leaves_the_previous_result_or_nothing(tmp_path):
     import signal

@@ -48,6 +48,7 @@ def _write(tmp_path, text, name="d.toml"):
     return p
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("objective, method", [("hinf", "riccati"), ("hinf", "lmi"), ("h2", "riccati"),
                                                ("lqg", "riccati")])
 def test_run_design_matches_the_api(tmp_path, objective, method):

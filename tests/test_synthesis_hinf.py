@@ -49,6 +49,7 @@ def designs(request):
     return request.param, gp, {m: hinf(gp, method=m) for m in METHODS}
 
 
+@pytest.mark.slow
 def test_riccati_and_lmi_agree(designs):
     _, _, res = designs
     a, b = res["riccati"].achieved_norm, res["lmi"].achieved_norm

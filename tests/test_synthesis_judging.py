@@ -73,6 +73,7 @@ def _loop_by_frequency_response(plant, K, f_hz, outputs):
     return ol, ol + P[io, iu] * u[None, :]
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 @pytest.mark.parametrize("name", POWERTRAIN)
 def test_reported_amplification_is_the_independent_closed_loop(shipped, name):
@@ -233,6 +234,7 @@ def test_the_study_does_not_show_identical_designs(shipped):
                 assert np.max(np.abs(curves[a] - curves[b])) > 0.5, f"{a} and {b} give the same closed loop"
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_the_waterbed_of_pure_feedback_is_bodes_sensitivity_integral():
     # Pure feedback from the active mount's own force sensor (the 2-DOF design's weights without its

@@ -57,6 +57,7 @@ def test_scalar_dgkf_optimum_in_the_elimination_form(a):
     assert gamma_opt * (1 - 1e-6) <= res.achieved_norm <= res.claimed_norm * (1 + 1e-6)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fallback", [False, True], ids=["central", "change-of-variables"])
 def test_reconstruction_meets_its_level(monkeypatch, fallback):
     if fallback:  # no central attempt: the change-of-variables LMI reconstructs the controller

@@ -29,6 +29,7 @@ def hinf_both(hinf_problem):
         return {m: syn.hinf(hinf_problem, method=m, timeout_s=900.0) for m in ("riccati", "lmi")}
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(900)
 def test_riccati_and_lmi_agree(hinf_both):
     a, b = hinf_both["riccati"].achieved_norm, hinf_both["lmi"].achieved_norm

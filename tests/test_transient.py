@@ -101,6 +101,7 @@ def test_analytic_and_finite_difference_jacobians_give_the_same_response():
     assert ana.info["nfev"] < fd.info["nfev"] - 4 * fd.info["njev"]
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(120)
 @pytest.mark.parametrize("method", ["Radau", "BDF"])
 def test_lsoda_agrees_with_radau_and_bdf_through_cavitation_and_impacts(method):
