@@ -17,6 +17,8 @@ from activemount.sweep.quantities import Quantity, StaticLoad
 from helpers import REPO, softened_transverse, symmetric_system
 
 ACTIVE = REPO / "systems" / "powertrain_1active_3passive.toml"
+#: The table reports the element's own evaluation: the same arithmetic, so round-off only (1e-12 is 4.5e3 eps).
+SAME_EVALUATION = 1e-12
 
 
 @pytest.fixture(scope="module")
@@ -30,14 +32,15 @@ def test_mount_table_rates_are_the_elements(active):
     t = mount_table(s, f_hz=(5.0, 50.0))
     assert len(t.rows) == 3 * len(s.mounts)
     for row, e in zip(t.rows, s.elements):
-        assert row["k_static_n_per_m"] == pytest.approx(e.static_stiffness, rel=1e-12)
+        assert row["k_static_n_per_m"] == pytest.approx(e.static_stiffness, rel=SAME_EVALUATION)
         K = e.dynamic_stiffness(50.0)
-        assert row["dynamic"][1]["stiffness_n_per_m"] == pytest.approx(abs(K), rel=1e-12)
+        assert row["dynamic"][1]["stiffness_n_per_m"] == pytest.approx(abs(K), rel=SAME_EVALUATION)
     v = t.rows[3]  # transmission p: Voigt, |K| = sqrt(k^2 + (omega c)^2) in closed form
     assert v["model"] == "voigt" and v["preset"] is None
     assert v["dynamic"][1]["stiffness_n_per_m"] == pytest.approx(np.hypot(120e3, 2 * np.pi * 50.0 * 240.0))
     engine_r = t.rows[2]
     assert engine_r["model"] == "active-hydraulic" and engine_r["preset"] == "active_mount_D" and engine_r["active"]
+    # active_mount_D's track resonance sqrt((C_1 + C_2) / (C_1 C_2 I_i)) / 2 pi, quoted to its two decimals
     assert engine_r["track_resonance_hz"] == pytest.approx(19.09, abs=0.01)
 
 
@@ -46,6 +49,9 @@ def test_static_deflection_of_a_symmetric_layout_in_closed_form():
     m, kr = 100.0, 3e5
     s = symmetric_system(m=m, h=0.1, k=(1e5, 2e5, kr))
     st = static_deflection(s, torque_nm=0.0, gravity=(0.0, 0.0, -9.8))
+    # A 6x6 solve with a well-conditioned stiffness (rates within 3x, lever arms 0.1-0.3 m): ~1e2 eps relative;
+    # rtol 1e-12 is 4.5e3 eps.  The components zero by symmetry are round-off of the largest one: atol 1e-12 of
+    # it (8e-4 m, 245 N) is 1e-15 m and 1e-9 N (rounded up).
     for pm in st.cases[0]["per_mount"]:
         np.testing.assert_allclose(pm["deflection_m"], [0.0, 0.0, -m * 9.8 / (4 * kr)], rtol=1e-12, atol=1e-15)
         np.testing.assert_allclose(pm["force_n"], [0.0, 0.0, -m * 9.8 / 4], rtol=1e-12, atol=1e-9)
@@ -58,6 +64,8 @@ def test_static_loads_balance_the_weight_and_the_torque(active):
     weight = s.powertrain.mass * np.array([0.0, 0.0, -9.81])
     moments = []
     for case in st.cases:
+        # Force balance is the residual of a backward-stable solve, ~n eps |K| |x| whatever the conditioning:
+        # ~1e-12 of the mount forces (1e3 N); 1e-9 (N and relative) leaves 1e3 for the sum over the mounts.
         np.testing.assert_allclose(case["mount_forces_sum_n"], weight, rtol=1e-9, atol=1e-9)
         F = [m.rotation @ np.array(pm["force_n"]) for m, pm in zip(s.mounts, case["per_mount"])]
         moments.append(sum(np.cross(m.position - s.powertrain.cg, f) for m, f in zip(s.mounts, F)))
@@ -81,8 +89,12 @@ def test_requirement_values_with_static_rates_agree_with_the_batched_engine(acti
     st = static_deflection(s, torque_nm=120.0)
     checks = check_requirements(s, cons, real, cplx, st)
     batch = evaluate_designs(designs_from_system(s, 1), qs, kind="real", static=StaticLoad(torque_nm=120.0))[0]
+    # Two eigensolver routes: mode shapes (decoupling, TRA) carry round-off ~ eps / (relative gap of the
+    # eigenvalues omega^2); 1e4 times that allows for the LAPACK driver and BLAS order.  A wrong quantity is O(1).
+    w2 = np.sort(real.natural_frequency_hz) ** 2
+    bound = 1e4 * np.finfo(float).eps / np.min(np.diff(w2) / w2[-1])
     for c, ref in zip(checks.checks, batch):
-        assert c.value_static == pytest.approx(ref, rel=1e-7), c.key
+        assert c.value_static == pytest.approx(ref, rel=bound), c.key
         assert c.pass_static and c.pass_complex
 
 
@@ -107,6 +119,7 @@ def test_frequency_shift_note_explains_the_pitch_mode(active):
     (note,) = frequency_shift_notes(s, real, cplx)
     v = note.values
     assert v["dominant_dof"] == "ry" and v["element"] == "engine_r"
+    # the pitch mode at the static rates and with the complex (frequency-dependent) rates, quoted to 0.1 Hz
     assert v["static_rates_hz"] == pytest.approx(24.0, abs=0.1) and v["complex_hz"] == pytest.approx(35.5, abs=0.1)
     # the hydraulic element stiffens above its track resonance: the rates at the complex frequency explain the mode
     assert v["k_at_complex_hz_n_per_m"] > 2 * v["k_static_n_per_m"] and v["complex_hz"] > v["track_resonance_hz"]
@@ -127,12 +140,15 @@ def test_negative_energy_note_splits_own_and_coupling_terms(active):
         v = n.values
         i, r = s.dof_names.index(v["dof"]), v["mode"] - 1
         assert v["ked_percent"] == pytest.approx(modes.ked[i, r]) and v["ked_percent"] < 0 <= v["own_term_percent"]
+        # The note leaves out coupling terms below 0.005 %; a rotational DOF has at most two partners (products
+        # of inertia), so the listed terms sum to the entry within 2 x 0.005 = 0.01 %.
         assert v["own_term_percent"] + sum(v["coupling_terms_percent"].values()) == pytest.approx(v["ked_percent"],
                                                                                               abs=0.01)
         # only the products of inertia couple (the CG frame's translational block is diagonal)
         assert set(v["coupling_terms_percent"]) <= {"rx", "ry", "rz"} - {v["dof"]}
         assert all(M[i, s.dof_names.index(d)] != 0 for d in v["coupling_terms_percent"])
     c = next(n for n in notes if n.values["kind"] == "complex").values
+    # the entry as the note prints it, to two decimals
     assert c["mode"] == 6 and c["dof"] == "rx" and c["ked_percent"] == pytest.approx(-0.68, abs=0.01)
 
 

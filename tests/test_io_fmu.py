@@ -14,7 +14,9 @@ same input:
   master (whose linear interpolation of ``x`` between samples is then the error).
 
 Tolerances are relative to the peak of each output (force change for the
-nonlinear model), stated at each test with the values measured when written.
+nonlinear model); each has its reason at the named constants below or at the
+test (the exact discretisation's round-off, the integrator's tolerance, the
+master's interpolation error).
 """
 
 from __future__ import annotations
@@ -51,9 +53,30 @@ from activemount.mounts import (
 )
 from activemount.mounts.excitation import Excitation
 
-from helpers import REPO
+from helpers import REPO, ss_response_roundoff
 
 H = 1e-4  # the exported default communication step (s)
+
+#: The FMU's own exact discretisation (co-simulation) against python-control's on the same input: two
+#: evaluations of the matrix exponential (SciPy's expm at export, or the FMU's Pade) each good to ~1e2 eps
+#: (2.2e-14) relative, whose round-off accumulates over the 1200 steps of a stable recursion to ~1e-11 of
+#: the peak; 1e-9 leaves a factor of 100 for the conditioning of the blocks (|A| h up to 0.15).
+EXACT_DISCRETISATION = 1e-9
+#: Model exchange (fmpy's CVode) at rtol 1e-12: CVode's error relative to an output's peak is up to 4e4 times
+#: its rtol on these models (docs/theory.md, section 17.4), 4e-8; the bound is the accuracy the FMUs state.
+ME_ACCURACY = FMU_ACCURACY["linear"]
+#: Reference integration of the nonlinear model (LSODA): 1e-11 so that the reference's own error stays far
+#: below FMU_ACCURACY["nonlinear"] = 1e-5 (at rtol 1e-9 LSODA is 3e-5 off in the unloading step's vacuum stage).
+REF_RTOL_HELD = 1e-11
+#: A master interpolating x and x_dot linearly over a step h errs by h^2 max|x''| / 8 (and likewise for x_dot).
+#: Relative to the input's peak change that is (h w)^2 / 8 = 4.9e-4 for the 100 Hz sine at h = 0.1 ms, 4.9e-6
+#: at 10 Hz, and h^2 (pi / 10 ms)^2 / 16 = 6.2e-5 for the 10 ms raised-cosine steps: 1e-3 is twice the worst
+#: of these and is what the force may carry (the mount's force follows its input with a dynamic stiffness
+#: of the same order as the static one).  A missing input, a wrong unit or a sign error is O(1).
+INTERPOLATION = 1e-3
+#: The reference for the interpolating master (LSODA rtol 1e-9): its error, 3e-5 at worst (vacuum stage),
+#: is well below INTERPOLATION.
+REF_RTOL_INTERPOLATED = 1e-9
 SYSTEM = REPO / "systems" / "powertrain_1active_3passive.toml"
 DESIGN = REPO / "designs" / "powertrain_hinf.toml"
 STIFFNESS = REPO / "data" / "mount_D_like_stiffness.csv"
@@ -134,11 +157,13 @@ def _inputs(names, kind, t):
     return {n: cols[n] for n in names}
 
 
+# An output whose peak is below 1e-12 of the largest output's is a cancellation (zero by structure) left at
+# round-off, ~1e4 eps of the largest: a relative error means nothing there.
 def _peak_rel_err(actual, reference, floor=1e-12):
     """Largest error over outputs, each relative to its reference's peak (outputs below ``floor`` skipped)."""
     a, r = np.atleast_2d(actual), np.atleast_2d(reference)
     peak = np.max(np.abs(r), axis=1)
-    keep = peak > floor * max(peak.max(), 1e-300)
+    keep = peak > floor * max(peak.max(), 1e-300)  # 1e-300: guards an all-zero reference only
     return float(np.max(np.max(np.abs(a - r), axis=1)[keep] / peak[keep]))
 
 
@@ -255,14 +280,14 @@ def test_linear_fmu_with_held_inputs_equals_the_exact_zero_order_hold_response(b
     ref = control.forced_response(control.c2d(sys, H, "zoh"), t, U, return_states=True)
     Y = np.atleast_2d(np.asarray(ref.outputs))
     me = _simulate(res.path, "ModelExchange", _staircase(t, cols), outs, t_end, relative_tolerance=1e-12)
-    assert _peak_rel_err(me, Y) < 1e-6
+    assert _peak_rel_err(me, Y) < ME_ACCURACY
     # Co-simulation: fmpy records the outputs after each step, before it sets the next inputs, so the
     # feedthrough D u of the output at t_k+1 still carries u_k.
     Cd, Dd = np.asarray(sys.C).reshape(len(outs), -1), np.asarray(sys.D).reshape(len(outs), -1)
     X = np.asarray(ref.states).reshape(sys.nstates, t.size)
     Y_cs = Cd @ X + Dd @ np.hstack([U[:, :1], U[:, :-1]])
     cs = _simulate(res.path, "CoSimulation", _table(t, cols), outs, t_end)
-    assert _peak_rel_err(cs, Y_cs) < 1e-9
+    assert _peak_rel_err(cs, Y_cs) < EXACT_DISCRETISATION
 
 
 @pytest.mark.parametrize("key", list(LINEAR))
@@ -277,7 +302,7 @@ def test_linear_fmu_with_interpolated_inputs_equals_the_package_simulation(built
     # (augmented) matrix: balancing it there would tighten this.
     res, spec = built(key)
     sys = spec.system
-    bound = 1e-7 if key == "closed_loop" else 1e-9
+    bound = 1e-7 if key == "closed_loop" else EXACT_DISCRETISATION
     for kind, h in (("step", H), ("sine", 2.5e-4)):
         t = np.arange(round(0.12 / h) + 1) * h
         cols = _inputs(sys.input_labels, kind, t)
@@ -300,7 +325,8 @@ def test_hydraulic_fmu_reproduces_activemount_simulate(built, key):
         ref = simulate(element, exc, 0.15, dt=H)
         t = ref.time
         fmu = _cosim_interpolating(res.path, t, {"x": exc.x(t), "x_dot": exc.x_dot(t)}, ["F_T"])
-        assert _peak_rel_err(fmu, ref.signal("F_T")) < 1e-9, exc.label
+        # simulate() of a linear element is its exact discretisation for inputs linear over each step.
+        assert _peak_rel_err(fmu, ref.signal("F_T")) < EXACT_DISCRETISATION, exc.label
 
 
 def test_closed_loop_is_the_designs_closed_loop(built):
@@ -315,7 +341,9 @@ def test_closed_loop_is_the_designs_closed_loop(built):
     ev = result.evaluate(f_hz=f, outputs=outs, inputs=["T"], torque_nm=1.0)
     H_cl = np.asarray(cl(2j * np.pi * f))
     idx = [list(cl.output_labels).index(o) for o in outs]
-    assert _peak_rel_err(H_cl[idx, 0, :], ev.closed_loop[:, 0, :]) < 1e-8
+    # Two formations of one system differ by the round-off of a solve with j w I - A, n eps kappa per frequency.
+    bound = float(np.max(ss_response_roundoff(np.asarray(cl.A), 2 * np.pi * f)))
+    assert _peak_rel_err(H_cl[idx, 0, :], ev.closed_loop[:, 0, :]) < bound
     assert list(cl.input_labels) == ["T"] and cl.output_labels[-1] == "engine_u"
     assert np.all(np.linalg.eigvals(np.asarray(cl.A)).real < 0)
     # and the FMU exports exactly that system
@@ -348,7 +376,11 @@ def test_model_exchange_derivatives_equal_the_state_equations(built):
             dx = (fmpy.fmi2.fmi2Real * sys.nstates)()
             fmu.getDerivatives(dx, sys.nstates)
             ref = A @ x + B @ u
-            assert np.max(np.abs(np.array(dx) - ref)) <= 1e-12 * np.max(np.abs(ref))
+            # Dot products of length n + m in another order (C loop against BLAS): each entry within
+            # (n + m) eps (|A| |x| + |B| |u|) (Higham 2002, eq. 3.5); twice that for the two evaluations.
+            size = np.abs(A) @ np.abs(x) + np.abs(B) @ np.abs(u)
+            bound = 2 * (A.shape[1] + B.shape[1]) * np.finfo(float).eps * size
+            assert np.all(np.abs(np.array(dx) - ref) <= bound)
 
 
 class _model_exchange:
@@ -408,27 +440,27 @@ NONLINEAR_CASES = [
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
 def test_nonlinear_fmu_with_held_inputs_equals_activemount_simulate(built, case):
     # Same held input in both: fmpy's model exchange (CVode, rtol 1e-11) and co-simulation (the FMU's
-    # Dormand-Prince 5(4), rtol 1e-6) against simulate() (LSODA, rtol 1e-11: at 1e-9 LSODA itself is 3e-5
-    # off in the vacuum stage of the unloading step).  Measured up to 6e-7 (ME) and 4e-7 (CS) of the peak
-    # change of force and pressure; bound 1e-5.
+    # Dormand-Prince 5(4) at the master's tolerance) against simulate() (LSODA, REF_RTOL_HELD).  Bound: the
+    # accuracy the FMUs state for the nonlinear model, FMU_ACCURACY["nonlinear"] = 1e-5 of the peak change of
+    # force and pressure, which the default tolerance 1e-11 is chosen to meet (docs/theory.md, section 17.4).
     _, exc, t_end = case
     res, _ = built("nonlinear")
     t = np.arange(round(t_end / H) + 1) * H
     x, xd = exc.x(t), exc.x_dot(t)
-    ref = simulate(MOUNT_D_NONLINEAR, HeldExcitation(t, x, xd), t_end, dt=H, rtol=1e-11)
+    ref = simulate(MOUNT_D_NONLINEAR, HeldExcitation(t, x, xd), t_end, dt=H, rtol=REF_RTOL_HELD)
     F, p1 = ref.signal("F_T"), ref.signal("p_1")
     peak_F, peak_p = np.max(np.abs(F - F[0])), np.max(np.abs(p1 - p1[0])) + 1.0
     cols = {"x": x, "x_dot": xd}
     me = _simulate(res.path, "ModelExchange", _staircase(t, cols), ["F_T", "p_1", "x_m"], t_end,
                    relative_tolerance=1e-11)
-    assert np.max(np.abs(me[0] - F)) < 1e-5 * peak_F
-    assert np.max(np.abs(me[1] - p1)) < 1e-5 * peak_p
+    assert np.max(np.abs(me[0] - F)) < FMU_ACCURACY["nonlinear"] * peak_F
+    assert np.max(np.abs(me[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
     cs = _simulate(res.path, "CoSimulation", _table(t, cols), ["F_T", "p_1"], t_end)
-    assert np.max(np.abs(cs[1] - p1)) < 1e-5 * peak_p
+    assert np.max(np.abs(cs[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
     # the output after a step still carries the held input (see the linear test)
     F_cs = MOUNT_D_NONLINEAR.k_r * np.r_[x[0], x[:-1]] + MOUNT_D_NONLINEAR.b_r * np.r_[xd[0], xd[:-1]] + \
         MOUNT_D_NONLINEAR.A_r * p1
-    assert np.max(np.abs(cs[0] - F_cs)) < 1e-5 * peak_F
+    assert np.max(np.abs(cs[0] - F_cs)) < FMU_ACCURACY["nonlinear"] * peak_F
 
 
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
@@ -442,7 +474,7 @@ def test_nonlinear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built,
     assert float(read_model_description(str(res.path)).defaultExperiment.tolerance) == DEFAULT_TOLERANCE
     t = np.arange(round(t_end / H) + 1) * H
     x, xd = exc.x(t), exc.x_dot(t)
-    ref = simulate(MOUNT_D_NONLINEAR, HeldExcitation(t, x, xd), t_end, dt=H, rtol=1e-11)
+    ref = simulate(MOUNT_D_NONLINEAR, HeldExcitation(t, x, xd), t_end, dt=H, rtol=REF_RTOL_HELD)
     F, p1 = ref.signal("F_T"), ref.signal("p_1")
     peak_F, peak_p = np.max(np.abs(F - F[0])), np.max(np.abs(p1 - p1[0])) + 1.0
     cols = {"x": x, "x_dot": xd}
@@ -456,28 +488,30 @@ def test_nonlinear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built,
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
 def test_nonlinear_fmu_with_interpolated_inputs_follows_the_analytic_excitation(built, case):
     # A master giving input slopes: the FMU sees x and x_dot linear over each 0.1 ms step, simulate()
-    # the exact raised cosine or sine; the difference is that interpolation (error ~ h^2 x''/8).
-    # Measured 7e-5 (steps), 2e-6 (10 Hz), 1.4e-4 (100 Hz) of the peak force change, bound 1e-3; the
-    # plate position, stopped by the stiff cage, 1.4e-3 of its peak, bound 5e-3.
+    # the exact raised cosine or sine; the difference is that interpolation (INTERPOLATION).  The plate
+    # position is stopped by the stiff cage: an input error shifts the instant of contact, and the plate,
+    # moving at up to its free speed, carries that shift into its position; 5e-3 (five times INTERPOLATION)
+    # allows for that.  The 1e-6 m floor on its peak keeps a plate held at rest from dividing by zero.
     _, exc, t_end = case
     res, _ = built("nonlinear")
-    ref = simulate(MOUNT_D_NONLINEAR, exc, t_end, dt=H, rtol=1e-9)
+    ref = simulate(MOUNT_D_NONLINEAR, exc, t_end, dt=H, rtol=REF_RTOL_INTERPOLATED)
     t, F = ref.time, ref.signal("F_T")
     fmu = _cosim_interpolating(res.path, t, {"x": exc.x(t), "x_dot": exc.x_dot(t)}, ["F_T", "x_d", "q_d"])
-    assert np.max(np.abs(fmu[0] - F)) < 1e-3 * np.max(np.abs(F - F[0]))
-    assert np.max(np.abs(fmu[1] - ref.signal("x_d"))) < 5e-3 * max(np.max(np.abs(ref.signal("x_d"))), 1e-6)
+    assert np.max(np.abs(fmu[0] - F)) < INTERPOLATION * np.max(np.abs(F - F[0]))
+    x_d = ref.signal("x_d")  # the plate (see above)
+    assert np.max(np.abs(fmu[1] - x_d)) < 5 * INTERPOLATION * max(np.max(np.abs(x_d)), 1e-6)
 
 
 def test_nonlinear_fmu_with_a_fixed_decoupler(built):
-    # Four states, no decoupler outputs; measured 7e-5 of the peak force change on the loading step.
+    # Four states, no decoupler outputs; the interpolating master's error (INTERPOLATION) on the loading step.
     res, _ = built("nonlinear_fixed")
     assert [n for n, _ in res.outputs] == ["F_T", "p_1", "p_2", "q_i", "x_m"] and res.n_states == 4
     mount = MOUNT_D_NONLINEAR.with_fixed_decoupler()
     exc = step_excitation(0.0, 3.7, 0.01)
-    ref = simulate(mount, exc, 0.2, dt=H, rtol=1e-9)
+    ref = simulate(mount, exc, 0.2, dt=H, rtol=REF_RTOL_INTERPOLATED)
     t, F = ref.time, ref.signal("F_T")
     fmu = _cosim_interpolating(res.path, t, {"x": exc.x(t), "x_dot": exc.x_dot(t)}, ["F_T"])
-    assert np.max(np.abs(fmu[0] - F)) < 1e-3 * np.max(np.abs(F - F[0]))
+    assert np.max(np.abs(fmu[0] - F)) < INTERPOLATION * np.max(np.abs(F - F[0]))
 
 
 def test_nonlinear_fmu_starts_at_the_static_equilibrium_and_its_derivatives_equal_the_package_model(built):
@@ -494,8 +528,12 @@ def test_nonlinear_fmu_starts_at_the_static_equilibrium_and_its_derivatives_equa
         z = (fmpy.fmi2.fmi2Real * n)()
         fmu.getContinuousStates(z, n)
         z0 = mount.equilibrium_state(x0) / units
+        # Both solve V_1(p) + C_2(x) p = A_r x for p: the FMU by bisection to a bracket of 1e-12 relative,
+        # the package by brentq (rtol 1e-14): they agree to ~2e-12 of p; 1e-10 leaves 50x for the round-off
+        # of the volume laws near the root.  atol 1e-12 (scaled states of order 1) for the states at rest (0).
         assert np.allclose(np.array(z), z0, rtol=1e-10, atol=1e-12)
-        assert fmu.getReal([vr["F_T"]])[0] == pytest.approx(mount.static_force(x0), rel=1e-9)
+        # k_r x + A_r p, both terms positive: as accurate as p.
+        assert fmu.getReal([vr["F_T"]])[0] == pytest.approx(mount.static_force(x0), rel=1e-10)
         # right-hand side at states off equilibrium (plate in contact, vacuum, stiffening) and inputs
         io = mount.iosystem()
         for zs, u in (([0.5, 3.0, -1.0, 0.58, -0.3, 2.0], [2e-3, 0.2]),
@@ -508,8 +546,13 @@ def test_nonlinear_fmu_starts_at_the_static_equilibrium_and_its_derivatives_equa
             dz = (fmpy.fmi2.fmi2Real * n)()
             fmu.getDerivatives(dz, n)
             ref = np.asarray(io.dynamics(0.0, zs, np.array(u)))
+            # The same equations in C and in Python: each term to a few ulp (libm's pow and exp may differ by
+            # one), magnified by the cancellation in the sums (A_r x_dot - q, p_1 - p_2 - dp) by at most the
+            # terms' size over the result's; 1e-10 of the largest derivative allows a ratio of 1e5.
             assert np.allclose(np.array(dz), ref, rtol=1e-10, atol=1e-10 * np.max(np.abs(ref)))
             y = fmu.getReal([vr[s] for s in ("F_T", "p_1", "p_2", "q_i", "q_d", "x_d", "x_m")])
+            # Outputs are the states times their units and a three-term force sum: a few ulp (rtol 1e-12 is
+            # 4.5e3 eps); atol 1e-15 only for outputs that are zero in these states.
             assert np.allclose(y, np.asarray(io.output(0.0, zs, np.array(u))), rtol=1e-12, atol=1e-15)
 
 
@@ -522,9 +565,10 @@ def test_nonlinear_parameters_are_tunable_and_checked(built, capsys):
     changed = {"k_r": 1.5 * mount.k_r, "C_10": 0.8 * mount.top.C_10}
     fmu = _cosim_interpolating(res.path, t, {"x": exc.x(t), "x_dot": exc.x_dot(t)}, ["F_T"], changed)
     ref = simulate(mount.replace(k_r=changed["k_r"], top=mount.top.replace(C_10=changed["C_10"])), exc,
-                   float(t[-1]), dt=H, rtol=1e-9)
+                   float(t[-1]), dt=H, rtol=REF_RTOL_INTERPOLATED)
     F = ref.signal("F_T")
-    assert np.max(np.abs(fmu[0] - F)) < 1e-3 * np.max(np.abs(F))
+    # The interpolating master's error (INTERPOLATION); the changed parameters move the force by > 10 %.
+    assert np.max(np.abs(fmu[0] - F)) < INTERPOLATION * np.max(np.abs(F))
     assert np.max(np.abs(fmu[0] - simulate(mount, exc, float(t[-1]), dt=H).signal("F_T"))) > 0.1 * np.max(F)
     # A value the law forbids is refused, and the FMU's message names it.
     capsys.readouterr()
@@ -580,6 +624,8 @@ def test_source_only_fmu_builds_elsewhere_with_fmpy(tmp_path):
     t = np.arange(101) * H
     cols = {"x": 1e-3 * np.sin(60 * t), "x_dot": 60e-3 * np.cos(60 * t)}
     out = _simulate(unzipped, "ModelExchange", _staircase(t, cols), ["F_T"], float(t[-1]))
+    # A Voigt block has no state: F_T = k x + c x_dot is a two-term sum, a few ulp (rtol 1e-12 is 4.5e3 eps);
+    # atol 1e-12 N (forces up to 100 N) only where the sum passes through zero.
     assert np.allclose(out[0], 1e5 * cols["x"] + 100.0 * cols["x_dot"], rtol=1e-12, atol=1e-12)
 
 

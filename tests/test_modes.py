@@ -10,6 +10,20 @@ from activemount.system import Mount, MountingSystem, Powertrain, ked
 
 from helpers import REPO, SYSTEMS, symmetric_system
 
+EPS = np.finfo(float).eps
+
+
+def _eig_roundoff(A):
+    """Eigenvalues of ``A`` and the round-off of each: a backward-stable eigensolver perturbs ``A`` by about
+    n eps |A|, which moves eigenvalue i by that times its condition number 1 / |y_i^H x_i| (Wilkinson;
+    unit left and right eigenvectors); ten times it for the growth factor."""
+    import scipy.linalg
+
+    A = np.asarray(A)
+    ev, left, right = scipy.linalg.eig(A, left=True, right=True)
+    kappa = 1.0 / np.abs(np.sum(left.conj() * right, axis=0))
+    return ev, 10 * A.shape[0] * EPS * np.linalg.norm(A, 2) * kappa
+
 
 @pytest.fixture(params=SYSTEMS, ids=[p.stem for p in SYSTEMS])
 def shipped(request):
@@ -18,12 +32,12 @@ def shipped(request):
 
 def test_complex_modes_are_all_the_plant_eigenvalues(shipped):
     res = shipped.modes()
-    ev = np.linalg.eigvals(np.asarray(shipped.plant().A))
-    ev = ev[ev.imag >= 0]
+    ev, roundoff = _eig_roundoff(shipped.plant().A)
+    ev, roundoff = ev[ev.imag >= 0], roundoff[ev.imag >= 0]
     ours = np.concatenate([res.eigenvalues, res.internal_eigenvalues])
     assert ours.size == ev.size
-    for lam in ev:
-        assert np.min(np.abs(ours - lam)) <= 1e-9 * abs(lam)
+    for lam, tol in zip(ev, roundoff):
+        assert np.min(np.abs(ours - lam)) <= tol
 
 
 def test_voigt_modes_equal_second_order_form():
@@ -31,23 +45,31 @@ def test_voigt_modes_equal_second_order_form():
     M, K, C = s.matrices()
     n = M.shape[0]
     companion = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
-    ev = np.linalg.eigvals(companion)
-    ev = np.sort_complex(ev[ev.imag > 0])
+    ev, roundoff = _eig_roundoff(companion)
+    ev, roundoff = ev[ev.imag > 0], roundoff[ev.imag > 0]
+    order = np.lexsort((ev.imag, ev.real))  # np.sort_complex's order
     res = s.modes()
-    np.testing.assert_allclose(np.sort_complex(res.eigenvalues), ev, rtol=1e-10)
+    # the companion's round-off, twice for the package's own (other) first-order form
+    assert np.all(np.abs(np.sort_complex(res.eigenvalues) - ev[order]) <= 2 * roundoff[order])
     assert res.internal_eigenvalues.size == 0
 
 
 def test_ked_columns_sum_to_100(shipped):
     for kind in ("real", "complex"):
         res = shipped.modes(kind)
-        np.testing.assert_allclose(res.ked.sum(axis=0), 100.0, rtol=1e-10)
+        # each column is normalised by its own energy: a sum of six terms, round-off ~6 eps (1e-12 is 4.5e3 eps)
+        np.testing.assert_allclose(res.ked.sum(axis=0), 100.0, rtol=1e-12)
 
 
 def test_complex_ked_tends_to_real_ked_with_vanishing_damping():
     s = symmetric_system(a=0.31, b=0.17, h=0.13, c=(1e-3, 1e-3, 1e-3))
-    np.testing.assert_allclose(s.modes().ked, s.modes("real").ked, atol=1e-6)
-    np.testing.assert_allclose(s.modes().natural_frequency_hz, s.modes("real").natural_frequency_hz, rtol=1e-9)
+    # Non-proportional damping gives the shapes an imaginary part O(zeta), which moves the energy split and
+    # |lambda| only at O(zeta^2) (zeta ~ 5e-7 here: 2.4e-13); 10 zeta^2 plus 1e3 eps of the eigenvectors'
+    # round-off.  A damping-dependent error at first order (O(zeta), 5e-7) fails.
+    zeta = float(np.max(s.modes().damping_ratio))
+    tol = 10 * zeta**2 + 1e3 * EPS
+    np.testing.assert_allclose(s.modes().ked, s.modes("real").ked, atol=100 * tol)  # percent
+    np.testing.assert_allclose(s.modes().natural_frequency_hz, s.modes("real").natural_frequency_hz, rtol=tol)
 
 
 def test_symmetric_system_is_decoupled():
@@ -60,6 +82,8 @@ def test_symmetric_system_is_decoupled():
         pair = {"x": "ry", "ry": "x", "y": "rx", "rx": "y"}.get(d)
         if pair:
             i, j = res.dof_names.index(d), res.dof_names.index(pair)
+            # the other DOFs are zero by symmetry, left at the eigenvectors' round-off, eps / (relative gap)
+            # ~1e-14 of the energy; 1e-9 % is 1e-11 of it
             assert res.ked[i, r] + res.ked[j, r] == pytest.approx(100.0, abs=1e-9)
 
 
@@ -72,8 +96,11 @@ def test_tra_metrics_on_a_focalised_roll_mount():
     res = MountingSystem(powertrain=pt, mounts=mounts).modes("real")
     r = res.roll_mode
     assert res.dominant_dof[r] == "rx"
+    # as above: the energy off the TRA is round-off of the shape, 1e-11 of it at most
     assert res.tra_ked[r] == pytest.approx(100.0, abs=1e-9)
-    assert res.tra_alignment_deg == pytest.approx(0.0, abs=1e-6)
+    # The angle is arccos(cos): a cos k ulp below 1 gives sqrt(2 k eps) rad, 8.5e-7 deg for one ulp.  Allow
+    # k = 8 (the norm and dot product's round-off): 3.4e-6 deg.
+    assert res.tra_alignment_deg == pytest.approx(0.0, abs=np.degrees(np.sqrt(16 * EPS)))
 
 
 def test_ked_function_real_shape_classical():
@@ -114,12 +141,13 @@ def test_ked_plot(tmp_path, shipped):
 
 
 def test_tra_share_is_a_fraction(shipped):
-    # the inertia-orthogonal split never gives more energy about the TRA than in total
+    # the inertia-orthogonal split never gives more energy about the TRA than in total: a ratio a / b with
+    # a <= b (Cauchy-Schwarz), times 100, may exceed 100 only by round-off, a few ulp (1e-12 % is 45 eps)
     for kind in ("real", "complex"):
         t = shipped.modes(kind).tra_ked
-        assert np.all(t >= 0) and np.all(t <= 100 + 1e-9)
+        assert np.all(t >= 0) and np.all(t <= 100 + 1e-12)
     share = shipped.decoupling(np.geomspace(0.5, 500, 200)).tra_share
-    assert np.all(share >= 0) and np.all(share <= 100 + 1e-9)
+    assert np.all(share >= 0) and np.all(share <= 100 + 1e-12)  # the same ratio in the response
 
 
 def test_ked_plot_bad_style_names_the_choices(shipped):
@@ -135,6 +163,8 @@ def _independent_macs(system):
     real = system.modes(kind="real")
     M = system.mass_matrix()
     ev, V = np.linalg.eig(np.asarray(system.plant().A))
+    # LAPACK gives a real matrix's real eigenvalues a zero imaginary part; the oscillatory ones of the shipped
+    # plants have imag >= 0.2 of the largest |ev|: 1e-9 separates the two with room either side.
     osc = ev.imag > 1e-9 * np.abs(ev).max()
     Q = V[:6, osc]
     phi = real.shapes
