@@ -46,6 +46,15 @@ def v_layout(theta_deg, h=H):
 
 
 ALL = ("m0", "m1", "m2", "m3")
+EPS = np.finfo(float).eps
+#: optimize_layout calls a layout feasible when each constraint holds within 1e-6 of max(|bound|, 1)
+#: (Constraint.satisfied with rtol 1e-6): SLSQP may end on a bound that close, on either side.
+FEASIBLE_RTOL = 1e-6
+
+
+def _within(value, lower, upper):
+    """``lower <= value <= upper`` up to the feasibility tolerance of each bound."""
+    return lower - FEASIBLE_RTOL * max(abs(lower), 1) <= value <= upper + FEASIBLE_RTOL * max(abs(upper), 1)
 ROLL = Objective(Quantity("decoupling", "roll"), "max")
 
 
@@ -53,6 +62,8 @@ def test_closed_form_focal_angle_decouples_roll():
     theta = focal_angle_deg()[0]
     for th in focal_angle_deg():
         r = v_layout(th).modes("real")
+        # At the closed-form angle (np.roots: round-off only) K_{y,rx} vanishes to eps of its terms; the energy
+        # it leaks off the TRA is second order in that, the shapes' round-off eps / gap ~1e-14: 1e-8 % is 1e-10.
         assert r.tra_ked[r.roll_mode] == pytest.approx(100.0, abs=1e-8)
         assert r.dominant_dof[r.roll_mode] == "rx"
     r = v_layout(theta + 10).modes("real")
@@ -66,6 +77,8 @@ def test_optimiser_recovers_focal_angle_from_perturbed_start(method):
     res = optimize_layout(v_layout(theta + 12.0), [var], ROLL, method=method, starts=2, maxiter=100, seed=1)
     assert res.feasible
     assert res.x[0] == pytest.approx(theta, abs=1e-3)
+    # SLSQP's ftol 1e-10 on the objective normalised by its starting value (O(100 %)): the maximum, 100 %, is
+    # reached to ~1e-8 %; 1e-6 % leaves 100x.  Near the optimum the loss is quadratic in the angle error.
     assert res.objective_values["decoupling[roll]"] == pytest.approx(100.0, abs=1e-6)
     # the returned system is the optimised layout: the single-design path confirms it
     r = res.system.modes("real")
@@ -84,6 +97,8 @@ def test_optimiser_recovers_focal_height_with_frequency_constraint():
     cons = [Constraint(Quantity("frequency", "roll"), 1.0, 30.0)]
     res = optimize_layout(v_layout(theta, h=0.6 * h), [var], ROLL, cons, starts=1)
     assert res.feasible, res.violations
+    # ftol 1e-10 on an objective quadratic at its optimum (curvature O(1) in the normalised variable u)
+    # finds u to ~sqrt(1e-10) = 1e-5, times the range 0.29 m: 3e-6 m.  1e-5 m is 7e-5 of h = 0.143 m.
     assert res.x[0] == pytest.approx(-h, abs=1e-5)
     assert np.all(f_roll > 1.0)
 
@@ -97,8 +112,8 @@ def test_frequency_band_constraint_is_met_at_optimum():
     assert res.feasible, res.violations
     r = res.system.modes("real")
     fz = r.natural_frequency_hz[int(np.argmax(r.ked[2]))]
-    assert 5.0 - 1e-6 <= fz <= 7.0 + 1e-6
-    assert 7.0 - 1e-6 <= r.natural_frequency_hz[r.roll_mode] <= 10.0 + 1e-6
+    assert _within(fz, 5.0, 7.0)
+    assert _within(r.natural_frequency_hz[r.roll_mode], 7.0, 10.0)
 
 
 def test_fd_gradient_matches_eigenvalue_sensitivity():
@@ -115,8 +130,13 @@ def test_fd_gradient_matches_eigenvalue_sensitivity():
     g = s.connectivity[:, s.element_names.index("right_r")]
     dw2 = (g @ r.shapes[:, mz]) ** 2
     df_dk = dw2 / (2 * (2 * np.pi) ** 2 * r.natural_frequency_hz[mz])
+    # Two symmetric eigensolutions: omega_z^2 carries n eps |M^-1 K|, n eps (f_max / f_z)^2 ~ 1e-14 relative
+    # (f_max / f_z = 2.5); 1e-12 leaves 100x.
     assert q0[0] == pytest.approx(r.natural_frequency_hz[mz], rel=1e-12)
-    assert dQ[0, 0] / (var.upper - var.lower) == pytest.approx(df_dk, rel=1e-6)
+    # Central differences with step h in u: truncation ~h^2 = 1e-12, round-off (f's relative error, ~40 eps,
+    # over h) ~eps f / (h f'); 100 times the latter.
+    fd = 100 * EPS * q0[0] / (prob.h * abs(dQ[0, 0])) + prob.h**2
+    assert dQ[0, 0] / (var.upper - var.lower) == pytest.approx(df_dk, rel=fd)
 
 
 @pytest.mark.timeout(120)
@@ -190,7 +210,9 @@ def test_static_deflection_quantity_closed_form():
     val = model.evaluate([[theta]], [Quantity("static_deflection")])[0, 0]
     t = np.radians(theta)
     kzz = KQ * np.sin(t) ** 2 + KR * np.cos(t) ** 2  # vertical rate of one inclined mount
-    np.testing.assert_allclose(val, 1e3 * 100.0 * 9.81 / (4 * kzz), rtol=1e-10)
+    # a solve with the layout's stiffness: n eps kappa(K) (kappa ~ 30), 100 times it
+    rtol = 100 * 6 * EPS * np.linalg.cond(s.matrices()[1])
+    np.testing.assert_allclose(val, 1e3 * 100.0 * 9.81 / (4 * kzz), rtol=rtol)
 
 
 def _complex_values(system):
@@ -226,7 +248,7 @@ def test_feasible_means_met_on_the_complex_modes_the_study_judges():
     tol = 1e-9 * 10.0  # the study's own test: rtol 1e-9 of the bound (Constraint.satisfied)
     assert 5.0 - tol <= fz <= 7.0 + tol and 7.0 - tol <= froll <= 10.0 + tol and angle <= 10.0 + tol
     r = res.system.modes("real")  # and still on the static rates the search judged
-    assert r.tra_alignment_deg <= 10.0 + 1e-6 and 7.0 - 1e-6 <= r.natural_frequency_hz[r.roll_mode] <= 10.0 + 1e-6
+    assert _within(r.tra_alignment_deg, 0.0, 10.0) and _within(r.natural_frequency_hz[r.roll_mode], 7.0, 10.0)
     assert "complex modes" in res.summary() and res.to_dict()["study_basis"]["passed"]
 
 
