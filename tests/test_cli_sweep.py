@@ -9,6 +9,16 @@ from activemount.cli import main
 from helpers import REPO
 
 DESIGNS = REPO / "designs"
+#: optimize calls a layout feasible when each constraint holds within 1e-6 of max(|bound|, 1)
+#: (Constraint.satisfied with rtol 1e-6): SLSQP may end on a bound that close, on either side.
+FEASIBLE_RTOL = 1e-6
+
+
+def _within(value, lower=-float("inf"), upper=float("inf")):
+    """``lower <= value <= upper`` up to the feasibility tolerance of each bound."""
+    lo = lower - FEASIBLE_RTOL * max(abs(lower), 1) if lower > -float("inf") else lower
+    hi = upper + FEASIBLE_RTOL * max(abs(upper), 1) if upper < float("inf") else upper
+    return lo <= value <= hi
 
 
 def test_optimize_shipped_spec_json_and_png(tmp_path, capsys):
@@ -19,8 +29,8 @@ def test_optimize_shipped_spec_json_and_png(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["feasible"] and not out["violations"]
     c = out["constraints"]
-    assert 5.0 - 1e-6 <= c["frequency[z]"] <= 7.0 + 1e-6 and 7.0 - 1e-6 <= c["frequency[roll]"] <= 10.0 + 1e-6
-    assert c["tra_angle"] <= 10.0 + 1e-6 and c["static_deflection"] <= 8.0 + 1e-6
+    assert _within(c["frequency[z]"], 5.0, 7.0) and _within(c["frequency[roll]"], 7.0, 10.0)
+    assert _within(c["tra_angle"], upper=10.0) and _within(c["static_deflection"], upper=8.0)
     # (the optimum itself depends on the starts; the requirements are what must hold)
     assert 0.0 < out["objectives"]["decoupling[roll]"] <= 100.0
     assert png.stat().st_size > 10_000
@@ -30,6 +40,8 @@ def test_optimize_shipped_spec_json_and_png(tmp_path, capsys):
     written = am.load_system(frag)
     original = am.load_system(REPO / "systems" / "transverse_4mount.toml")
     engine = written.mounts[0]
+    # The values go through the system file (repr: the shortest text that reads back as the same float) and the
+    # JSON: exact, up to the unit conversions on the way (a product or two, 1 ulp each); rel 1e-15 is ~5 ulp.
     assert engine.elements[1].k == pytest.approx(out["variables"]["engine.stiffness.q"], rel=1e-15)
     assert engine.elements[2] == original.mounts[0].elements[2]  # the hydraulic element, unchanged
     assert written.mounts[2].orientation_deg[0] == pytest.approx(out["variables"]["front.orientation.x"], rel=1e-15)

@@ -12,6 +12,7 @@ from activemount.system import Mount, MountingSystem, Powertrain
 from helpers import REPO
 
 MASS, KR0 = 120.0, 240e3
+EPS = np.finfo(float).eps
 
 
 def bounce_system():
@@ -36,13 +37,14 @@ def only_carrier_r(tol):
 
 @pytest.mark.parametrize("distribution", ["uniform", "normal"])
 def test_bounce_frequency_distribution_matches_closed_form(distribution):
-    tol = 0.15 if distribution == "uniform" else 0.05
+    tol = 0.15 if distribution == "uniform" else 0.05  # the rate's manufacturing tolerance (an input)
     n = 20_000
     f_req = 7.2
     f_nom = np.sqrt(KR0 / MASS) / (2 * np.pi)
     req = [Constraint(Quantity("frequency", "z"), upper=f_req)]
     res = monte_carlo(bounce_system(), n, Tolerances(stiffness=only_carrier_r(tol), distribution=distribution), req,
                       seed=3, chunk_size=6000)
+    # the uncoupled bounce's eigenvalue: n eps (f_max / f_z)^2 ~ 1e-14 relative; 1e-12 leaves 100x
     assert res.nominal[res.keys.index("frequency[z]")] == pytest.approx(f_nom, rel=1e-12)
     fz = res.values("frequency[z]")
     np.testing.assert_allclose(res.values("decoupling[z]"), 100.0, atol=1e-9)  # always uncoupled
@@ -67,9 +69,16 @@ def test_zero_tolerance_reproduces_the_nominal_single_design():
     s = am.load_system(REPO / "systems" / "pendulum_3mount.toml")
     res = monte_carlo(s, 50, Tolerances(), chunk_size=20)
     r = s.modes("real")
-    np.testing.assert_allclose(res.samples, np.broadcast_to(res.nominal, res.samples.shape), rtol=1e-13)
-    np.testing.assert_allclose(res.std, 0.0, atol=1e-6)
-    np.testing.assert_allclose(res.nominal[res.keys.index("decoupling[roll]")], r.tra_ked[r.roll_mode], rtol=1e-10)
+    # The same design in batches of 20 and alone: only the summation order differs (batched BLAS); the mode
+    # shapes' round-off is eps / (relative gap of omega^2: 0.006 here, 4e-14), 100 times it.
+    w2 = np.sort(r.natural_frequency_hz) ** 2
+    shape_rtol = 100 * EPS / np.min(np.diff(w2) / w2[-1])
+    np.testing.assert_allclose(res.samples, np.broadcast_to(res.nominal, res.samples.shape), rtol=shape_rtol)
+    # the spread of values equal to that: at most that of the largest
+    np.testing.assert_allclose(res.std, 0.0, atol=shape_rtol * np.nanmax(np.abs(res.nominal)))
+    # the batched engine's roll decoupling against the single design's TRA energy: the shapes' round-off again
+    np.testing.assert_allclose(res.nominal[res.keys.index("decoupling[roll]")], r.tra_ked[r.roll_mode],
+                               rtol=shape_rtol)
 
 
 def test_reproducible_and_summary_without_samples_agrees():
@@ -82,13 +91,16 @@ def test_reproducible_and_summary_without_samples_agrees():
     np.testing.assert_array_equal(a.probability, b.probability)
     np.testing.assert_array_equal(a.mean, b.mean)
     # the reduction matches numpy on the kept samples (NaN: a tracked mode without a match in that design,
-    # left out of that quantity's statistics only)
+    # left out of that quantity's statistics only).  Sums of 3000 values in another order: ~1e2 eps (1e-12 is
+    # 4.5e3 eps); the spread, combined over chunks (Chan's update), loses a further factor mean / std to
+    # cancellation: 100 eps times that.
     np.testing.assert_allclose(a.mean, np.nanmean(a.samples, axis=0), rtol=1e-12)
-    np.testing.assert_allclose(a.std, np.nanstd(a.samples, axis=0, ddof=1), rtol=1e-6)
+    std_rtol = 100 * EPS * np.nanmax(np.abs(a.mean) / a.std)
+    np.testing.assert_allclose(a.std, np.nanstd(a.samples, axis=0, ddof=1), rtol=std_rtol)
     assert np.sum(np.isnan(a.samples)) == sum(np.sum(np.isnan(a.values(f"{q}[{m}]")))
                                               for q in ("frequency", "decoupling") for m in ("x", "y"))
     ok = (a.values("decoupling[rx]") >= 85.0) & (a.values("frequency[z]") <= 11.5)
-    assert a.probability_all == pytest.approx(ok.mean(), abs=0)
+    assert a.probability_all == pytest.approx(ok.mean(), abs=0)  # exact: the same count of the same booleans
     c = monte_carlo(s, 3000, tol, req, seed=6, chunk_size=700)
     assert not np.array_equal(a.samples, c.samples)
 
