@@ -6,9 +6,10 @@ import pytest
 import activemount as am
 from activemount.system import Base, Mount, MountingSystem
 
-from helpers import REPO, SYSTEMS, frf_rel_err, rel_err, symmetric_system
+from helpers import REPO, SYSTEMS, frf_rel_err, rel_err, ss_response_roundoff, symmetric_system
 
 F_BAND = np.geomspace(0.5, 200.0, 400)
+EPS = np.finfo(float).eps
 
 
 @pytest.fixture
@@ -26,7 +27,9 @@ def test_statespace_equals_direct_inversion(path):
     a = _resp(s.frf(F_BAND, method="statespace"))
     b = _resp(s.frf(F_BAND, method="direct"))
     err = frf_rel_err(a, b)
-    assert err < 1e-6, f"state space vs direct inversion: {err:.3g}"
+    # two evaluations of one model: the state-space solve's round-off, n eps kappa(j w I - A), bounds both
+    bound = float(np.max(ss_response_roundoff(np.asarray(s.plant().A), 2 * np.pi * F_BAND)))
+    assert err < bound, f"state space vs direct inversion: {err:.3g} (round-off bound {bound:.3g})"
 
 
 def test_frf_named_signals(hydraulic_system):
@@ -40,18 +43,23 @@ def test_static_response_is_K_inverse(hydraulic_system):
     s = hydraulic_system
     _M, K, _C = s.matrices()
     q0 = np.linalg.solve(K, s.torque_vector())
+    # the state-space route at w = 0 solves with A (n eps kappa(A), the larger), the direct one with K
+    bound = max(float(ss_response_roundoff(np.asarray(s.plant().A), [0.0])[0]), 10 * 6 * EPS * np.linalg.cond(K))
     for method in ("statespace", "direct"):
         q = _resp(s.frf([0.0], outputs=list(am.system.DOF_NAMES), method=method))[:, 0, 0]
-        assert rel_err(q.real, q0) < 1e-9 and np.max(np.abs(q.imag)) < 1e-12 * np.max(np.abs(q0))
+        # at w = 0 every matrix is real: the imaginary part is a complex solve's round-off of a zero, 1e-12
+        # (4.5e3 eps) of the response
+        assert rel_err(q.real, q0) < bound and np.max(np.abs(q.imag)) < 1e-12 * np.max(np.abs(q0))
 
 
 @pytest.mark.parametrize("method", ["statespace", "direct"])
 def test_transmissibility_limits(hydraulic_system, method):
     tr = _resp(hydraulic_system.transmissibility([0.0, 5000.0], method=method))[:, 0, :]
     e = hydraulic_system.powertrain.crank_axis
-    # statics: the mounts react the whole torque and no net force
-    assert abs(e @ tr[3:, 0] - 1.0) < 1e-9
-    assert np.max(np.abs(tr[:3, 0])) < 1e-9
+    # statics: the mounts react the whole torque and no net force, to the static solve's round-off
+    static = float(ss_response_roundoff(np.asarray(hydraulic_system.plant().A), [0.0])[0])
+    assert abs(e @ tr[3:, 0] - 1.0) < static
+    assert np.max(np.abs(tr[:3, 0])) < static
     # high frequency: the body is mass-controlled and the mounts transmit little
     assert np.max(np.abs(tr[:, 1])) < 0.05
 
@@ -63,9 +71,10 @@ def test_reciprocity_of_receptance(hydraulic_system):
     iq = [P.output_labels.index(d) for d in am.system.DOF_NAMES]
     iw = [P.input_labels.index(n) for n in am.system.WRENCH_INPUTS]
     R = H[np.ix_(iq, iw, range(w.size))]
+    roundoff = ss_response_roundoff(np.asarray(P.A), w)  # symmetric up to the solve's round-off
     for k in range(w.size):
         Rk = R[:, :, k]
-        assert np.linalg.norm(Rk - Rk.T) <= 1e-9 * np.linalg.norm(Rk)
+        assert np.linalg.norm(Rk - Rk.T) <= roundoff[k] * np.linalg.norm(Rk)
 
 
 def test_compliant_base_methods_agree_and_stiff_base_limit():
@@ -75,7 +84,7 @@ def test_compliant_base_methods_agree_and_stiff_base_limit():
     s = MountingSystem(powertrain=s_rigid.powertrain, mounts=mounts)
     a = _resp(s.frf(F_BAND, method="statespace"))
     b = _resp(s.frf(F_BAND, method="direct"))
-    assert frf_rel_err(a, b) < 1e-6
+    assert frf_rel_err(a, b) < np.max(ss_response_roundoff(np.asarray(s.plant().A), 2 * np.pi * F_BAND))
     assert "m0_bz" in s.plant().output_labels and s.ndof == 6 + 12
     # a very stiff base approaches the rigid base
     stiff = Base(mass=15.0, stiffness=[1e12, 1e12, 1e12])
@@ -85,7 +94,12 @@ def test_compliant_base_methods_agree_and_stiff_base_limit():
     outs = ["x", "rx", "m0_Fr"]
     r1 = _resp(s_stiff.frf(F_BAND, outputs=outs, method="direct"))
     r0 = _resp(s_rigid.frf(F_BAND, outputs=outs, method="direct"))
-    assert frf_rel_err(r1, r0) < 1e-4
+    # The base's own effect: its compliance in series with the mounts, k / k_base (3e-7), magnified near
+    # resonance by Q = 1 / (2 zeta) of the least damped mode, and its mass loading (w_max^2 m_b / k_base,
+    # 2.4e-5 at 200 Hz); three times their sum.  A base rate added in parallel instead of in series is O(1).
+    q = 1 / (2 * np.min(s_rigid.modes().damping_ratio))
+    effect = q * 3e5 / 1e12 + (2 * np.pi * F_BAND[-1]) ** 2 * 15.0 / 1e12
+    assert frf_rel_err(r1, r0) < 3 * effect
 
 
 @pytest.mark.timeout(60)
