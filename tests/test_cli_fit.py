@@ -11,6 +11,10 @@ from activemount.mounts import estimate_quasilinear
 from helpers import assert_one_line_error, run_cli
 
 DATA_FILE = Path(__file__).resolve().parents[1] / "data" / "mount_D_like_stiffness.csv"
+A_R = 3.31e-3  # piston area given to the fit (m^2), a parameter
+#: The command runs the same fit as the library call; the JSON carries each float as repr (exact).  Only
+#: round-off may differ (summation order), and R_i = b_i / A_r^2 adds three roundings: 1e-12 is 4.5e3 eps.
+SAME_FIT = 1e-12
 
 
 def test_text_report(capsys):
@@ -25,9 +29,9 @@ def test_json_png_and_area(tmp_path, capsys):
     rc, out, _ = run_cli(capsys, "fit", str(DATA_FILE), "--A-r", "3.31e-3", "--json", "--png", str(png))
     assert rc == 0 and png.stat().st_size > 10_000
     d = json.loads(out)
-    ref = estimate_quasilinear(read_stiffness_data(DATA_FILE), A_r=3.31e-3)
-    np.testing.assert_allclose(d["parameters"]["b_i"], ref.parameters["b_i"], rtol=1e-12)
-    np.testing.assert_allclose(d["fluid_parameters"]["R_i"], ref.parameters["b_i"] / 3.31e-3**2, rtol=1e-12)
+    ref = estimate_quasilinear(read_stiffness_data(DATA_FILE), A_r=A_R)
+    np.testing.assert_allclose(d["parameters"]["b_i"], ref.parameters["b_i"], rtol=SAME_FIT)
+    np.testing.assert_allclose(d["fluid_parameters"]["R_i"], ref.parameters["b_i"] / A_R**2, rtol=SAME_FIT)
     assert d["regime"] == "low" and d["decoupler"] == "fixed" and d["poorly_identified"]["k_2"] == [True] * 3
     assert [q["amplitude_mm"] for q in d["quality"]] == [0.1, 0.5, 1.0]
 
@@ -130,12 +134,14 @@ def test_soft_but_plausible_stiffness_is_fitted_like_the_original_scaled(tmp_pat
     # A soft mount (the data times 1e-4: 0.03 N/mm, 30 N/m, inside the range) is fitted, not refused, and the
     # fit is the original's with every analogous parameter (rates, dampings, the track's mass) scaled alike:
     # the residuals are relative to |K| and the starting point scales with |K|, so the optimiser takes the same
-    # steps and only round-off differs: measured 9e-16 (k_2, poorly identified, 2.3e-14), bound 1e-12.
+    # steps and only round-off differs: the scaling by 1e-4 (not a power of two) changes each datum by up to
+    # eps, which the solution carries times the least-squares conditioning (largest for k_2, poorly
+    # identified); 1e-12 (4.5e3 eps) allows a conditioning of 1e3.  A parameter not scaled with |K| is 1e4 off.
     p = tmp_path / "soft.csv"
     p.write_text(_with_stiffness(DATA_FILE.read_text(), scale=1e-4))
     rc, out, err = run_cli(capsys, "fit", str(p), "--json")
     assert rc == 0 and err == "", err
     soft = json.loads(out)["parameters"]
     ref = estimate_quasilinear(read_stiffness_data(DATA_FILE)).parameters
-    for name in ("k_r", "b_r", "k_1", "k_2", "m_i", "b_i"):
+    for name in ("k_r", "b_r", "k_1", "k_2", "m_i", "b_i"):  # the 1e-4 of the data; rtol as said above
         np.testing.assert_allclose(soft[name], 1e-4 * np.asarray(ref[name]), rtol=1e-12, err_msg=name)
