@@ -30,6 +30,8 @@ def test_fmu_of_a_preset_is_valid_and_simulates_as_the_block(tmp_path, capsys):
     sig = np.array([(ti, 1e-3, 0.0) for ti in t], dtype=[("time", float), ("x", float), ("x_dot", float)])
     res = fmpy.simulate_fmu(str(out), fmi_type="CoSimulation", input=sig, output_interval=1e-3, stop_time=2.0,
                             output=["F_T"])
+    # The slowest pole (Re -6.1 1/s) leaves exp(-6.1 x 2 s) = 5e-6 of the initial transient, itself 1.4 % of
+    # K(0) x: 7e-8 of the static force after 2 s; the co-simulation is the exact discretisation.  1e-6 leaves 15x.
     assert res["F_T"][-1] == pytest.approx(MOUNT_D.static_stiffness * 1e-3, rel=1e-6)
 
 

@@ -19,6 +19,8 @@ def test_linear_step_csv_matches_library(tmp_path, capsys):
     assert rc == 0 and err == "" and "linear model" in out
     data = np.genfromtxt(csv, delimiter=",", names=True)
     r = simulate(MOUNT_D, step_excitation(0, 3.7, 0.01), 0.3)
+    # The same simulation, written with %.9g: 5e-10 relative, rtol 1e-8 leaves 20x; atol 1e-6 N (1e-9 of the
+    # ~1e3 N peak) for the samples near zero before the step.
     np.testing.assert_allclose(data["F_T_N"], r.signal("F_T"), rtol=1e-8, atol=1e-6)
     assert data["x_mm"][-1] == pytest.approx(3.7)
 

@@ -27,6 +27,7 @@ def test_json_and_png(tmp_path, capsys):
     assert rc == 0 and png.stat().st_size > 10_000
     f = np.array(data["f_hz"])
     K = MOUNT_D.dynamic_stiffness(f)
+    # the command evaluates the same K(f) and writes repr (exact): 1e-12 (4.5e3 eps) for the units only
     np.testing.assert_allclose(data["stiffness_n_per_mm"], np.abs(K) / 1e3, rtol=1e-12)
     assert data["characteristics"]["static_stiffness_n_per_m"] == pytest.approx(MOUNT_D.static_stiffness)
 
@@ -37,6 +38,7 @@ def test_parameter_file(tmp_path, capsys):
     _rc, out, _ = run_cli(capsys, "stiffness", "--params", str(p), "--json")
     data = json.loads(out)
     expected = MOUNT_D.replace(R_i=6.9e7).dynamic_stiffness(np.array(data["f_hz"]))
+    # as above: the same evaluation
     np.testing.assert_allclose(data["stiffness_n_per_mm"], np.abs(expected) / 1e3, rtol=1e-12)
 
 

@@ -6,7 +6,7 @@ import pytest
 
 import activemount as am
 
-from helpers import BAD, REPO, run_cli
+from helpers import BAD, REPO, run_cli, ss_response_roundoff
 
 SYS = str(REPO / "systems" / "transverse_4mount.toml")
 
@@ -18,6 +18,8 @@ def test_modes_json_format(capsys):
     assert {"kind", "modes", "tra_direction", "roll_mode", "roll_frequency_hz", "tra_alignment_deg",
             "internal_modes"} <= set(d)
     ref = am.load_system(SYS).modes()
+    # the command reports the library's own values, through JSON (repr: exact): 1e-12 (4.5e3 eps) for
+    # the summation order only
     np.testing.assert_allclose([m["natural_frequency_hz"] for m in d["modes"]], ref.natural_frequency_hz, rtol=1e-12)
     # everything the text table shows: the hydraulic mount's internal mode too
     assert len(d["internal_modes"]) == ref.internal_eigenvalues.size >= 1
@@ -48,8 +50,11 @@ def test_frf_json(capsys, tmp_path):
     d = json.loads(out)
     assert rc == 0 and [r["output"] for r in d["responses"]] == ["engine_Fr", "rx"]
     f = np.array(d["f_hz"])
-    ref = np.asarray(am.load_system(SYS).frf(f, outputs=["engine_Fr"], method="direct").frdata)[0, 0]
-    np.testing.assert_allclose(d["responses"][0]["magnitude"], np.abs(ref), rtol=1e-6)
+    system = am.load_system(SYS)
+    ref = np.asarray(system.frf(f, outputs=["engine_Fr"], method="direct").frdata)[0, 0]
+    # the command's default route is the state space: its solve's round-off, n eps kappa(j w I - A)
+    rtol = float(np.max(ss_response_roundoff(np.asarray(system.plant().A), 2 * np.pi * f)))
+    np.testing.assert_allclose(d["responses"][0]["magnitude"], np.abs(ref), rtol=rtol)
     assert png.stat().st_size > 5000
 
 

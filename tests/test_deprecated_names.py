@@ -226,6 +226,7 @@ def test_design_result_names_the_generalized_plant_and_its_physical_state_space(
     assert Pp is r.generalized_plant.physical
     cl = _ss(*lower_lft(Pp, r.controller, r.nmeas, r.ncon), r.generalized_plant.w, r.generalized_plant.z)
     assert hinf_norm(cl) == pytest.approx(r.achieved_norm, rel=1e-6)
+    # no controller beats the closed-form optimum; the norm is measured to 1e-10 (ab13dd): 1e-6 leaves 1e4
     assert gamma_opt * (1 - 1e-6) <= r.achieved_norm
 
 

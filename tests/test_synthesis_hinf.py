@@ -40,7 +40,12 @@ def test_skogestad_postlethwaite_mixed_sensitivity(method):
     res = hinf(gp, method=method)
     assert res.stable
     assert abs(res.achieved_norm / gamma_book - 1) < 0.01
-    assert abs(res.achieved_norm / mixsyn_gamma() - 1) < 5e-3
+    # mixsyn's sb10ad iterates gamma to sqrt(eps).  The Riccati design's level is within its bisection's
+    # rel_tol 1e-3 of the optimum: 2e-3.  The LMI's optimum is an interior-point solution of a degenerate SDP,
+    # accurate to about sqrt(1e-8) times the solution's scale relative to gamma (tens here: ~2e-3, Sturm
+    # 2000), and its controller sits at the 1e-3 backoff above it: 1e-2.  A wrong weight or channel is O(1).
+    bound = {"riccati": 2e-3, "lmi": 1e-2}[method]
+    assert abs(res.achieved_norm / mixsyn_gamma() - 1) < bound
 
 
 @pytest.fixture(scope="module", params=list(PROBLEMS), ids=list(PROBLEMS))
@@ -127,4 +132,5 @@ def test_grid_norm_of_a_resonance():
     sys = control.ss(control.tf([1.0], [1.0, 2 * z * w0, w0**2]))
     g, f_pk = grid_hinf_norm(sys)
     assert g == pytest.approx(1 / (2 * z * np.sqrt(1 - z * z) * w0**2), rel=1e-9)
+    # the peak's frequency is fixed only to sqrt(eps) = 1.5e-8 relative (the value is flat at a maximum): 1e-6
     assert f_pk * 2 * np.pi == pytest.approx(w0 * np.sqrt(1 - 2 * z * z), rel=1e-6)

@@ -19,6 +19,11 @@ from _synthesis_problems import PROBLEMS, dgkf_scalar
 from activemount.synthesis import hinf, hinf_norm, lmi, lower_lft, run_bounded
 from activemount.synthesis.synthesize import prepare
 
+#: A controller reconstructed from an LMI solution meets its level up to the solution's feasibility residual
+#: (Clarabel's default tolerances, 1e-8), and the closed-loop norm is measured to 1e-10 (ab13dd's tolerance):
+#: 1e-6 leaves 100x.  The backoff it must stay within is 1e-3.
+LEVEL_RTOL = 1e-6
+
 
 def _change_of_variables_optimum(A, B, C, D, nmeas, ncon):
     alpha = lmi._frequency_scale(A)
@@ -54,7 +59,7 @@ def test_scalar_dgkf_optimum_in_the_elimination_form(a):
     P, gamma_opt, _ = dgkf_scalar(a)
     res = hinf(P, nmeas=1, ncon=1, method="lmi")
     assert res.info["gamma_optimal"] == pytest.approx(gamma_opt, rel=1e-5)
-    assert gamma_opt * (1 - 1e-6) <= res.achieved_norm <= res.claimed_norm * (1 + 1e-6)
+    assert gamma_opt * (1 - LEVEL_RTOL) <= res.achieved_norm <= res.claimed_norm * (1 + LEVEL_RTOL)
 
 
 @pytest.mark.parametrize("fallback", [False, True], ids=["central", "change-of-variables"])
@@ -66,8 +71,9 @@ def test_reconstruction_meets_its_level(monkeypatch, fallback):
     expected = "change of variables" if fallback else "central"
     assert res.info["reconstruction"].startswith(expected)
     assert res.stable
-    assert res.achieved_norm <= res.claimed_norm * (1 + 1e-6)
-    assert res.achieved_norm >= res.info["gamma_optimal"] * (1 - 1e-4)  # no controller beats the optimum
+    assert res.achieved_norm <= res.claimed_norm * (1 + LEVEL_RTOL)
+    # no controller beats the optimum, which the interior point finds to ~sqrt(1e-8) = 1e-4 (degenerate SDP)
+    assert res.achieved_norm >= res.info["gamma_optimal"] * (1 - 1e-4)
 
 
 def test_level_set_by_a_resonance_no_input_reaches_is_degenerate():
@@ -83,8 +89,12 @@ def test_level_set_by_a_resonance_no_input_reaches_is_degenerate():
     peak = 1 / (2 * zeta * wn**2 * np.sqrt(1 - zeta**2))
     out = lmi.level_degeneracy(P, 1, 1, peak)
     assert out["degenerate_level"] and out["level_bound_side"] == "control"
-    assert out["level_bound"] == pytest.approx(peak, rel=1e-6)
-    assert out["level_bound_hz"] == pytest.approx(wn * np.sqrt(1 - 2 * zeta**2) / (2 * np.pi), rel=1e-4)
+    # The bound's peak is refined by bounded Brent: at a maximum the value's error is second order in the
+    # frequency's (Brent's limit there, sqrt(eps) relative, squared: eps), plus the pointwise bound's round-off
+    # (eps times the resonator's Q = 10): 1e-9.  The peak's frequency is fixed only to sqrt(eps) = 1.5e-8 (the
+    # value is flat there): 1e-6.  A missing 2 pi or the undamped wn (0.25 % off) fails both.
+    assert out["level_bound"] == pytest.approx(peak, rel=1e-9)
+    assert out["level_bound_hz"] == pytest.approx(wn * np.sqrt(1 - 2 * zeta**2) / (2 * np.pi), rel=1e-6)
     # Above the bound by more than the tolerance: the controller would shape the peak.
     assert not lmi.level_degeneracy(P, 1, 1, 1.01 * peak)["degenerate_level"]
 
@@ -110,4 +120,4 @@ def test_cvxpy_route_reaches_the_scalar_dgkf_optimum(a):
     K = control.ss(out["Ak"], out["Bk"], out["Ck"], out["Dk"])
     cl = control.ss(*lower_lft(P, K, 1, 1))
     assert np.all(np.linalg.eigvals(cl.A).real < 0)
-    assert hinf_norm(cl) <= out["gamma"] * (1 + 1e-6)
+    assert hinf_norm(cl) <= out["gamma"] * (1 + LEVEL_RTOL)  # SCS is run at eps 1e-8 too
