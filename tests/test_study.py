@@ -64,8 +64,11 @@ def _lines(r):
 def test_results_are_the_physics(default_study):
     r = default_study.results
     system = am.load_system(DEFAULT)
+    # the study's own eigensolution, through JSON (repr: exact): 1e-12 (4.5e3 eps) for the summation order
     np.testing.assert_allclose([m["natural_frequency_hz"] for m in r["modes"]["complex"]["modes"]],
                                system.modes().natural_frequency_hz, rtol=1e-12)
+    # two evaluations of one model: the state-space solve's round-off, n eps kappa(j w I - A), is below 1e-7 on
+    # the shipped systems (tests/test_frf.py computes it with ss_response_roundoff); a modelling error is O(1)
     assert r["frf"]["max_rel_difference_statespace_vs_direct"] < 1e-6
     assert r["controllers"], "the default system has controller designs"
     for c in r["controllers"]:
@@ -123,10 +126,12 @@ def test_results_keep_the_spectra_the_plots_show(default_study):
     f = np.array(sp["f_hz"])
     H = np.array(sp["direct_n"]["re"]) + 1j * np.array(sp["direct_n"]["im"])
     ref = np.asarray(system.frf(f, outputs=r["frf"]["outputs"], inputs=["T"], method="direct").frdata)[:, 0, :]
+    # The study's own evaluations on the same grid, through JSON (repr: exact): round-off of the scaling and
+    # the sums only, a few ulp (1e-12 is 4.5e3 eps).
     np.testing.assert_allclose(H, ref * r["settings"]["torque_nm"], rtol=1e-12)
     rss = np.sqrt(np.sum(np.abs(H[:3]) ** 2, axis=0))
     np.testing.assert_allclose(sp["per_mount_rss_direct_n"]["engine"], rss, rtol=1e-12)
-    dec = system.decoupling(f)
+    dec = system.decoupling(f)  # the same again; the TRA share is a ratio of quadratic forms: 1e-10
     np.testing.assert_allclose(r["decoupling"]["response"]["tra_share_percent"], dec.tra_share, rtol=1e-10)
     # the active-control figure's curves: passive from the plant, each controller's ratio to it, strokes
     a = r["active_control"]
@@ -134,12 +139,15 @@ def test_results_keep_the_spectra_the_plots_show(default_study):
     passive = a["lines"][0]["spectra"]
     fw = np.array(passive["f_hz"])
     Hp = np.asarray(system.frf(fw, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
-    np.testing.assert_allclose(passive["cost_n2"], np.sum(np.abs(Hp) ** 2, axis=0), rtol=1e-10)
+    np.testing.assert_allclose(passive["cost_n2"], np.sum(np.abs(Hp) ** 2, axis=0), rtol=1e-10)  # as above
     for ln in a["lines"][1:]:
         sp = ln["spectra"]
         assert len(sp["cost_n2"]) == len(sp["f_hz"]) and set(sp["stroke_m"]) == {"engine_u"}
+        # the judged peak comes from its own grid, which need not hold the plotted points: a grid of spacing
+        # df misses a resonant peak by about (Q df / f)^2 / 8 of it; 1e-3 covers Q df / f up to 0.09
         assert np.max(sp["stroke_m"]["engine_u"]) <= ln["peak_stroke_m"]["engine_u"] * (1 + 1e-3)
         if ln["kind"] == "controller":
+            # 10 log10 of the same ratio: round-off of 10 / ln 10 x a few eps, 1e-14 dB; atol 1e-9 dB
             np.testing.assert_allclose(sp["amplification_db"],
                                        10 * np.log10(np.array(sp["cost_n2"]) / np.array(passive["cost_n2"])),
                                        atol=1e-9)
@@ -160,6 +168,7 @@ def test_engine_orders_follow_the_engine_and_the_plant(default_study):
         f = o["order"] * rpm / 60
         H = np.asarray(system.frf(f, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :]
         H = H * engine.amplitude_nm(o["order"], rpm)
+        # the study's own evaluation of the same forces: round-off only (1e-9 also covers the order amplitudes)
         np.testing.assert_allclose(o["lines"]["passive"]["cost_n2"], np.sum(np.abs(H) ** 2, axis=0), rtol=1e-9)
         bound = np.array(o["lines"]["bound within the limits"]["cost_n2"])
         # the converged FxLMS (stroke projected) is the stroke-limited bound; here no other limit binds
@@ -174,6 +183,8 @@ def test_engine_orders_follow_the_engine_and_the_plant(default_study):
                                 outputs=FOUR, check_unused=False)
     f = 2.0 * rpm / 60
     Hcl = np.asarray(loop(2j * np.pi * f)).reshape(4, f.size) * engine.amplitude_nm(2.0, rpm)
+    # two formations of one closed loop: round-off n eps kappa(j w I - A) of the closed loop, whose A has a
+    # condition number of order 1e7 (plant and controller states in very different units): 1e-6
     np.testing.assert_allclose(e["orders"][0]["lines"]["powertrain H-infinity"]["cost_n2"],
                                np.sum(np.abs(Hcl) ** 2, axis=0), rtol=1e-6)
 
@@ -203,7 +214,7 @@ def test_figures_draw_every_line_they_name_inside_their_axes(default_study):
             for line in ax.get_lines():
                 y = np.asarray(line.get_ydata(), float)
                 y = y[np.isfinite(y)]
-                if y.size:
+                if y.size:  # a curve on the limit: matplotlib's margin arithmetic, a few ulp; 1e-9 relative
                     assert lo <= y.min() + 1e-9 * abs(y.min()) and y.max() <= hi + 1e-9 * abs(y.max()), ax.get_ylabel()
         plt.close(fig)
 
@@ -218,7 +229,7 @@ def test_distinct_controllers_are_kept_apart(default_study):
     lqg = next(d for d in default_study.design_results if d.objective == "lqg")
     h2d = next(d for d in default_study.design_results if d.name == "powertrain H2")
     a, b = np.asarray(lqg.controller(w)).ravel(), np.asarray(h2d.controller(w)).ravel()
-    assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))
+    assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))  # different weights: O(1) apart, far above round-off
 
 
 @pytest.mark.timeout(300)
@@ -511,6 +522,7 @@ def test_requirements_file_is_checked_with_pass_and_fail(tmp_path, capsys):
     system = am.load_system(REPO / "systems" / "transverse_4mount.toml")
     real, cplx = system.modes("real"), system.modes("complex")
     z = int(np.argmax(real.ked[2]))
+    # the study's own eigensolution through JSON (repr: exact): 1e-12 (4.5e3 eps) for the summation order
     assert checks["frequency[z]"]["value_static"] == pytest.approx(real.natural_frequency_hz[z], rel=1e-12)
     assert checks["frequency[z]"]["pass_static"] is bool(5.0 <= real.natural_frequency_hz[z] <= 7.0)
     assert checks["tra_angle"]["value_complex"] == pytest.approx(cplx.tra_alignment_deg, rel=1e-12)
