@@ -807,7 +807,9 @@ def test_a_study_of_an_edited_examples_copy_follows_the_edit(default_study, tmp_
     sysd = data["system"]
     assert sysd["file"] == "systems/powertrain_1active_3passive.toml" and not sysd["shipped"]
     assert not sysd["installed_copy"] and sysd["mass_kg"] == 139.5 * ratio
-    # static deflection of a linear system: the weight case scales with the mass, the torque's part does not
+    # static deflection of a linear system: the weight case scales with the mass, the torque's part does not.
+    # Two solves with one stiffness matrix: round-off of eps cond(K) (cond(K) < 1e4 for this layout) relative,
+    # so 1e-9 leaves a wide margin; the absolute 1e-15 m covers deflections that are zero by symmetry.
     new = {c["name"]: c for c in data["static_deflection"]["cases"]}
     old = {c["name"]: c for c in default_study.results["static_deflection"]["cases"]}
     for n, o in zip(new["weight"]["per_mount"], old["weight"]["per_mount"]):

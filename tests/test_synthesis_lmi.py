@@ -44,12 +44,13 @@ def test_elimination_optimum_equals_change_of_variables_optimum(name):
     abcd = tuple(np.asarray(M, float) for M in (P0.A, P0.B, P0.C, P0.D))
     ref = run_bounded(_change_of_variables_optimum, abcd + (gp.nmeas, gp.ncon), timeout_s=120)
     assert out["lmi_form"] == "elimination"
-    # The requirement, not a measurement: the reconstruction runs at gamma_optimal (1 + backoff), so an
-    # optimal level within half the backoff of the true optimum leaves the reconstruction at least half the
-    # backoff of slack above it (both forms are interior-point solves of degenerate SDPs, accurate to
-    # about sqrt of Clarabel's 1e-8 gap times the solution's scale, Sturm 2000).  The claim is checked on
-    # the closed loop elsewhere.
-    assert abs(out["gamma_optimal"] / ref - 1) <= lmi.DEFAULT_BACKOFF / 2, (out["gamma_optimal"], ref)
+    # Both forms are interior-point solves of degenerate SDPs (near the optimum X and Y grow without bound),
+    # whose objective converges only like a fractional power of Clarabel's 1e-8 gap (eps^(2^-d) for
+    # singularity degree d, Sturm 2000: 1e-4 for d = 1, 1e-2 for d = 2), and the solver's path differs
+    # between its releases.  The package's contract is the backoff: the optimal level within it of the true
+    # optimum, so the reconstruction level is at most twice the backoff above the optimum.  (A strictness
+    # margin on the level solve, the bug this catches, put it 1.6e-3 above.)
+    assert abs(out["gamma_optimal"] / ref - 1) <= lmi.DEFAULT_BACKOFF, (out["gamma_optimal"], ref)
     assert out["gamma"] == pytest.approx(out["gamma_optimal"] * (1 + lmi.DEFAULT_BACKOFF), rel=1e-12)
 
 
