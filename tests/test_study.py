@@ -817,9 +817,9 @@ def test_a_study_of_an_edited_examples_copy_follows_the_edit(default_study, tmp_
     for n, o, w in zip(new["weight + torque"]["per_mount"], old["weight + torque"]["per_mount"],
                        old["weight"]["per_mount"]):
         np.testing.assert_allclose(n["deflection_m"], np.array(o["deflection_m"]) + (ratio - 1) * np.array(
-            w["deflection_m"]), rtol=1e-9, atol=1e-15)
+            w["deflection_m"]), rtol=1e-9, atol=1e-15)  # the same two solves with one K, as above
     assert new["weight"]["largest_deflection_m"] == pytest.approx(ratio * old["weight"]["largest_deflection_m"],
-                                                                 rel=1e-9)
+                                                                 rel=1e-9)  # as above
     md = Path("s/report.md").read_text()
     assert "System file `systems/powertrain_1active_3passive.toml`" in md
     assert f"powertrain {139.5 * ratio:g} kg" in md
