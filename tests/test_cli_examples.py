@@ -193,3 +193,11 @@ def test_an_examples_folder_is_read_only_when_named(installed):
     assert named == Path("systems/transverse_4mount.toml") and shipped.source_note(named, given=str(named)) is None
     Path("systems/pendulum_3mount.toml").unlink()  # no local file of that name: the plain note
     assert "was not read" not in shipped.source_note(shipped.resolve_system("pendulum_3mount"))
+
+
+def test_an_installed_copy_under_the_working_directory_is_still_named_as_installed(installed, monkeypatch):
+    # A virtual environment inside the project folder: the site-packages path would say nothing of what it is.
+    monkeypatch.chdir(installed.parents[1])
+    path = shipped.resolve_system(None)
+    assert path.resolve().is_relative_to(Path.cwd().resolve())
+    assert shipped.display_path(path) == "<installed activemount>/systems/powertrain_1active_3passive.toml"

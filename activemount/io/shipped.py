@@ -207,12 +207,14 @@ def display_path(path, given=None):
     """
     p = Path(path)
     full = p.resolve()
+    # The installed package's copy first: a virtual environment inside the working directory would
+    # otherwise show its site-packages path, which says nothing about what the file is.
+    if full.is_relative_to(_installed_root()):
+        return f"{INSTALLED_LABEL}/{full.relative_to(_installed_root()).as_posix()}"
     try:
         return full.relative_to(Path.cwd().resolve()).as_posix()
     except ValueError:
         pass
-    if full.is_relative_to(_installed_root()):
-        return f"{INSTALLED_LABEL}/{full.relative_to(_installed_root()).as_posix()}"
     if given is None or Path(given) != p:  # found by name (or the default): the user typed no path
         for kind in SHIPPED_KINDS:
             folder = shipped_dir(kind).resolve()
