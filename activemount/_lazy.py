@@ -29,7 +29,8 @@ def lazy_exports(package, table, deprecated=None):
     table : dict
         ``{submodule: [name, ...]}`` with ``submodule`` relative to ``package``
         (``".io.system"``).  A direct submodule (``".io"``) is exported
-        itself too, under its own name, unless a listed name takes it.
+        itself too, under its own name; a listed name equal to it is an error
+        (importing the submodule would rebind the name to the module).
     deprecated : dict, optional
         ``{old name: new dotted name}`` of names that moved out of ``package``
         (:func:`activemount.deprecation.moved_names`); resolved by

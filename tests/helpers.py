@@ -64,19 +64,24 @@ def frf_rel_err(a, b, floor_rel=FRF_ZERO_FLOOR_REL):
     return float(np.max(np.abs(a - b)[mask] / np.broadcast_to(peak, b.shape)[mask]))
 
 
+def resolvent_condition(A, w_rad_s):
+    """Condition number of ``j w I - A`` at each frequency (rad/s): what a state-space FRF's round-off is
+    amplified by."""
+    A = np.asarray(A)
+    eye = np.eye(A.shape[0])
+    return np.array([np.linalg.cond(1j * w * eye - A) for w in np.atleast_1d(w_rad_s)])
+
+
 def ss_response_roundoff(A, w_rad_s):
     """Relative round-off of a state-space frequency response ``C (j w I - A)^-1 B + D`` per frequency.
 
     Solving with ``j w I - A`` by LU carries a relative error of about ``n eps kappa`` (Higham 2002,
     ch. 9: backward error ``n eps`` with a modest growth factor, times the condition number ``kappa`` of
-    ``j w I - A``); two evaluations of one system in different state coordinates can differ by that much
-    of the response's size.  Tests allow ten times it (the growth factor, the multiplication by ``C`` and
-    ``B``), far below any modelling error.
+    ``j w I - A``, :func:`resolvent_condition`); two evaluations of one system in different state coordinates
+    can differ by that much of the response's size.  Tests allow ten times it (the growth factor, the
+    multiplication by ``C`` and ``B``), far below any modelling error.
     """
-    A = np.asarray(A)
-    n = A.shape[0]
-    kappa = np.array([np.linalg.cond(1j * w * np.eye(n) - A) for w in np.atleast_1d(w_rad_s)])
-    return 10.0 * n * np.finfo(float).eps * kappa
+    return 10.0 * np.asarray(A).shape[0] * np.finfo(float).eps * resolvent_condition(A, w_rad_s)
 
 
 def run_cli(capsys, *argv):

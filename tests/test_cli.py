@@ -64,8 +64,11 @@ def test_top_level_help_describes_the_package(capsys):
 @pytest.mark.slow
 @pytest.mark.timeout(300)
 def test_commands_that_build_no_plant_import_no_python_control(tmp_path):
-    # real modes, robustness sweeps and layout optimisation work on constant-rate matrices; python-control
-    # (and the matplotlib.pyplot it imports) is for plants, FRD results and controllers
+    # real modes and robustness sweeps work on constant-rate matrices; python-control (and the matplotlib.pyplot
+    # it imports) is for plants, FRD results and controllers.  (Layout optimisation judges its best layout on the
+    # study's complex modes too, from the mounts' state-space blocks, so it needs python-control.)
+    import os
+
     from helpers import REPO
 
     code = ("import sys; from activemount.cli import main\n"
@@ -73,8 +76,9 @@ def test_commands_that_build_no_plant_import_no_python_control(tmp_path):
             "except SystemExit as e: assert not e.code, e.code\n"
             "sys.stderr.write('CONTROL' if 'control' in sys.modules else 'NONE')")
     for argv in (["modes", str(REPO / "systems" / "transverse_4mount.toml"), "--undamped"],
-                 ["sweep", str(REPO / "designs" / "robustness_sweep.toml"), "--samples", "500", "--no-progress"],
-                 ["optimize", str(REPO / "designs" / "layout_optimisation.toml"), "--starts", "1"]):
+                 ["sweep", str(REPO / "designs" / "robustness_sweep.toml"), "--samples", "500", "--no-progress"]):
+        # the package under test, not an installed copy (the child runs in tmp_path)
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")]))}
         out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, timeout=240,
-                             cwd=tmp_path)
+                             cwd=tmp_path, env=env)
         assert out.returncode == 0 and out.stderr.endswith("NONE"), (argv[0], out.stderr[-500:])

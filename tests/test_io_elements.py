@@ -11,7 +11,7 @@ from activemount.io import element_from_spec
 from activemount.mounts import MOUNT_D, TabulatedElement, VoigtElement
 from activemount.mounts.rational import DEFAULT_TOLERANCE
 
-from helpers import GOOD, symmetric_system
+from helpers import GOOD, resolvent_condition, symmetric_system
 
 TABLE = "frequency_hz,stiffness_n_per_m,damping_n_s_per_m\n0,3e5,600\n100,3.3e5,550\n500,3.6e5,500\n"
 
@@ -52,7 +52,7 @@ def test_tabulated_system_by_direct_inversion_equals_its_voigt_twin(tmp_path):
     # the state space's round-off is up to eps cond(jwI - A) (~1e6: 2e-10) relative to the peak: that is the floor
     # for entries zero by symmetry (1e-12 of the peak); 1e-8 (50 x) elsewhere
     A = twin.plant().A
-    cond = max(np.linalg.cond(2j * np.pi * fk * np.eye(A.shape[0]) - A) for fk in f)
+    cond = np.max(resolvent_condition(A, 2 * np.pi * f))
     np.testing.assert_allclose(a, b, rtol=1e-8, atol=np.finfo(float).eps * cond * np.abs(b).max())
 
 

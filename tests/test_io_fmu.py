@@ -443,37 +443,11 @@ NONLINEAR_CASES = [
 @pytest.mark.slow
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
 def test_nonlinear_fmu_with_held_inputs_equals_activemount_simulate(built, case):
-    # Same held input in both: fmpy's model exchange (CVode, rtol 1e-11) and co-simulation (the FMU's
-    # Dormand-Prince 5(4) at the master's tolerance) against simulate() (LSODA, REF_RTOL_HELD).  Bound: the
-    # accuracy the FMUs state for the nonlinear model, FMU_ACCURACY["nonlinear"] = 1e-5 of the peak change of
-    # force and pressure, which the default tolerance 1e-11 is chosen to meet (docs/theory.md, section 17.4).
-    _, exc, t_end = case
-    res, _ = built("nonlinear")
-    t = np.arange(round(t_end / H) + 1) * H
-    x, xd = exc.x(t), exc.x_dot(t)
-    ref = simulate(MOUNT_D_NONLINEAR, HeldExcitation(t, x, xd), t_end, dt=H, rtol=REF_RTOL_HELD)
-    F, p1 = ref.signal("F_T"), ref.signal("p_1")
-    peak_F, peak_p = np.max(np.abs(F - F[0])), np.max(np.abs(p1 - p1[0])) + 1.0
-    cols = {"x": x, "x_dot": xd}
-    me = _simulate(res.path, "ModelExchange", _staircase(t, cols), ["F_T", "p_1", "x_m"], t_end,
-                   relative_tolerance=1e-11)
-    assert np.max(np.abs(me[0] - F)) < FMU_ACCURACY["nonlinear"] * peak_F
-    assert np.max(np.abs(me[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
-    cs = _simulate(res.path, "CoSimulation", _table(t, cols), ["F_T", "p_1"], t_end)
-    assert np.max(np.abs(cs[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
-    # the output after a step still carries the held input (see the linear test)
-    F_cs = MOUNT_D_NONLINEAR.k_r * np.r_[x[0], x[:-1]] + MOUNT_D_NONLINEAR.b_r * np.r_[xd[0], xd[:-1]] + \
-        MOUNT_D_NONLINEAR.A_r * p1
-    assert np.max(np.abs(cs[0] - F_cs)) < FMU_ACCURACY["nonlinear"] * peak_F
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])
-def test_nonlinear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built, case):
-    # As for the linear FMUs, at the accuracy the docs state for the nonlinear model in model exchange,
-    # FMU_ACCURACY["nonlinear"] = 1e-5 of the peak change of force and pressure.  Measured at the default
-    # 1e-11: up to 7e-7 (pressure, unloading step); the former default 1e-6 left it 1.1e-2 off.  The FMU's own
-    # co-simulation integrator takes the same tolerance from fmpy (rtol 1e-11, atol 1e-14): up to 3.5e-7.
+    # Same held input in both: fmpy's model exchange (CVode) and co-simulation (the FMU's Dormand-Prince 5(4))
+    # at the FMU's DefaultExperiment tolerance, as an importer given no tolerance runs it, against simulate()
+    # (LSODA, REF_RTOL_HELD).  Bound: the accuracy the FMUs state for the nonlinear model,
+    # FMU_ACCURACY["nonlinear"] = 1e-5 of the peak change of force and pressure, which the default tolerance is
+    # chosen to meet (docs/theory.md, section 17.4; the former default 1e-6 left the pressure 1.1e-2 off).
     _, exc, t_end = case
     res, _ = built("nonlinear")
     assert float(read_model_description(str(res.path)).defaultExperiment.tolerance) == DEFAULT_TOLERANCE
@@ -483,11 +457,15 @@ def test_nonlinear_fmu_at_its_default_tolerance_meets_the_stated_accuracy(built,
     F, p1 = ref.signal("F_T"), ref.signal("p_1")
     peak_F, peak_p = np.max(np.abs(F - F[0])), np.max(np.abs(p1 - p1[0])) + 1.0
     cols = {"x": x, "x_dot": xd}
-    me = _simulate(res.path, "ModelExchange", _staircase(t, cols), ["F_T", "p_1"], t_end)
+    me = _simulate(res.path, "ModelExchange", _staircase(t, cols), ["F_T", "p_1", "x_m"], t_end)
     assert np.max(np.abs(me[0] - F)) < FMU_ACCURACY["nonlinear"] * peak_F
     assert np.max(np.abs(me[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
-    cs = _simulate(res.path, "CoSimulation", _table(t, cols), ["p_1"], t_end)
-    assert np.max(np.abs(cs[0] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
+    cs = _simulate(res.path, "CoSimulation", _table(t, cols), ["F_T", "p_1"], t_end)
+    assert np.max(np.abs(cs[1] - p1)) < FMU_ACCURACY["nonlinear"] * peak_p
+    # the output after a step still carries the held input (see the linear test)
+    F_cs = MOUNT_D_NONLINEAR.k_r * np.r_[x[0], x[:-1]] + MOUNT_D_NONLINEAR.b_r * np.r_[xd[0], xd[:-1]] + \
+        MOUNT_D_NONLINEAR.A_r * p1
+    assert np.max(np.abs(cs[0] - F_cs)) < FMU_ACCURACY["nonlinear"] * peak_F
 
 
 @pytest.mark.parametrize("case", NONLINEAR_CASES, ids=[c[0] for c in NONLINEAR_CASES])

@@ -22,7 +22,7 @@ from activemount.io.design import load_design, run_design
 from activemount.synthesis import lqg
 from activemount.synthesis.loop import close_loop
 
-from helpers import REPO, RTOL_EXACT
+from helpers import REPO, RTOL_EXACT, resolvent_condition
 
 POWERTRAIN = ["lqg", "h2", "hinf", "h2_2dof"]
 FORCES = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq"]
@@ -174,7 +174,7 @@ def test_controllers_are_named_after_the_signals_they_measure_and_drive(shipped,
     ours = close_loop(plant, K, inputs=["T"], outputs=FORCES)
     s = 2j * np.pi * np.array([3.0, 17.0, 35.0, 120.0])
     # two realizations of one loop, each solving (sI - A) x = B: round-off up to ~eps cond(sI - A) (~1e8)
-    cond = max(np.linalg.cond(si * np.eye(ours.nstates) - ours.A) for si in s)
+    cond = np.max(resolvent_condition(ours.A, s.imag))
     assert np.allclose(np.asarray(ic(s)), np.asarray(ours(s)), rtol=100 * np.finfo(float).eps * cond, atol=0)
 
 

@@ -10,6 +10,8 @@ from activemount.errors import ParameterError
 from activemount.synthesis import as_generalized_plant, generalized_plant
 from activemount.synthesis.examples import hydraulic_mass, mass_spring_damper, two_mount_bar
 
+from helpers import resolvent_condition
+
 EPS = np.finfo(float).eps
 #: Well-conditioned FRFs (4-state loops: cond(sI - A) <= 14, |1 - K P| >= 1; a constant feedthrough): ~eps cond, x300.
 RTOL_LOOP = 1e-12
@@ -22,8 +24,7 @@ def _fr(sys, w):
 
 def _max_cond(sys, w):
     """Largest condition number of ``j w I - A`` over ``w``: what an FRF evaluation's round-off is amplified by."""
-    A = np.asarray(sys.A)
-    return max(np.linalg.cond(1j * wk * np.eye(A.shape[0]) - A) for wk in w)
+    return float(np.max(resolvent_condition(sys.A, w)))
 
 
 def test_signals_weights_noise_and_effort_are_placed():

@@ -19,7 +19,6 @@ absolute paths of the user's machine.
 from __future__ import annotations
 
 import os
-import uuid
 from pathlib import Path
 
 from ..errors import ParameterError
@@ -258,16 +257,13 @@ def source_note(path, given=None):
 
 
 def _write_new(path, data):
-    """Write ``data`` to ``path`` atomically: a temporary file beside it (mode 0o666 less the umask), renamed."""
-    tmp = path.parent / f".{path.name}.{uuid.uuid4().hex}.tmp"
+    """Write ``data`` to ``path`` atomically (:func:`~activemount.io.files.atomic_output`)."""
+    from .files import atomic_output  # here: this module is read for the command line's help, without numpy
+
     try:
-        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
+        with atomic_output(path) as tmp:
+            tmp.write_bytes(data)
     except OSError as exc:
-        if os.path.lexists(tmp):
-            os.unlink(tmp)
         raise ParameterError(f"{path}: cannot write the example file ({exc.strerror or exc})") from None
 
 

@@ -48,7 +48,7 @@ import numpy as np
 import scipy.optimize
 
 from ..deprecation import warn_renamed
-from ..errors import ParameterError, SolverError
+from ..errors import ActiveMountError, ParameterError, SolverError
 from ..results import Result, json_safe
 from ..validation import check, check_choice
 from .batch import single_threaded_blas
@@ -485,8 +485,6 @@ def _correct(model, prob, constraints, static, best, maxiter, rounds, pairs, che
 
     Returns ``(best run, checks, rounds run, runs added, why the checks could not be made or None)``.
     """
-    from ..errors import ActiveMountError
-
     runs, active = [], set(pairs)
     k = 0
     while _study_failures(checks) and k < rounds and best["violation"] <= FEASIBILITY_TOL:
@@ -809,8 +807,6 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
     checks, cplx, verify_error, rounds, t_verify, search_extra, search_sur = None, None, None, 0, 0.0, None, []
     verify = bool(verify) and bool(constraints)
     if verify:
-        from ..errors import ActiveMountError
-
         t1 = time.perf_counter()
         try:  # the study's complex modes at the start: where each constraint's mode is, for the surrogates
             _, cplx = study_basis_checks(model.system_at(x_init), constraints, static)

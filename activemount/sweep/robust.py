@@ -200,11 +200,11 @@ def _chunk(sampler, quantities, requirements, kind, static, seed, index, n, keep
     if tracked:
         tr = modes.tracking
         names = sorted({_mode_name(q) for q in quantities} - {None}, key=MODE_NAMES.index)
-        ok = valid[:, None] & tr.matched
+        kept = valid[:, None] & tr.matched
         out["tracking"] = dict(
             unmatched=np.sum(valid[:, None] & ~tr.matched, axis=0),
             smallest_mac=np.where(valid[:, None], tr.pair_mac, np.inf).min(axis=0),
-            relabelled={m: int(np.sum(ok[:, reference.index[m]] & (tr.mode_index(m) != modes.label_index(m))))
+            relabelled={m: int(np.sum(kept[:, reference.index[m]] & (tr.mode_index(m) != modes.label_index(m))))
                         for m in names})
     if keep:
         out["samples"] = V
