@@ -8,7 +8,8 @@ The public API is re-exported here and loaded on first use, so that
     print(system.modes().summary())
 
 Subpackages: :mod:`~activemount.mounts` (mount blocks), :mod:`~activemount.system`
-(the 6-DOF plant and its analyses), :mod:`~activemount.synthesis` (controllers),
+(the 6-DOF plant and its analyses), :mod:`~activemount.active` (actuator limits,
+the sinusoidal optimum, engine orders, feedforward), :mod:`~activemount.synthesis` (controllers),
 :mod:`~activemount.sweep` (design at scale), :mod:`~activemount.io` (every file
 format), :mod:`~activemount.plotting`, :mod:`~activemount.cli` (the command line).
 Every subpackage and public module is an attribute of the package (loaded on
@@ -37,18 +38,19 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".deprecation": [],
     ".results": [],
     ".assessment": [],
-    ".comparison": [],
+    ".active": [],
     ".reproductions": [],
     ".report": [],
     ".mounts.stiffness_data": ["StiffnessData"],
     ".mounts.quasilinear": ["estimate_quasilinear"],
     ".mounts.rational": ["fit_rational"],
     ".system.model": ["MountingSystem", "Mount", "Powertrain", "Base", "BaseFRF"],
-    ".active_input": ["optimal_sinusoidal_input", "sinusoidal_response", "least_squares_bound", "actuator_limits",
-                      "check_actuators"],
-    ".engine": ["Engine", "SpeedProfile", "inline_four"],
-    ".feedforward": ["simulate_fxlms", "harmonic_fxlms", "order_sweep", "run_engine_orders"],
-    ".sdof": ["ActiveSDOF"],
+    ".active.optimum": ["optimal_sinusoidal_input", "least_squares_bound"],
+    ".active.sinusoidal": ["sinusoidal_response"],
+    ".active.limits": ["actuator_limits", "check_actuators"],
+    ".active.engine": ["Engine", "SpeedProfile", "inline_four"],
+    ".active.feedforward": ["simulate_fxlms", "harmonic_fxlms", "order_sweep", "run_engine_orders"],
+    ".active.sdof": ["ActiveSDOF"],
     ".sweep.optimize": ["optimize_layout"],
     ".io.files": ["read_toml"],
     ".io.system": ["load_system", "system_from_dict"],

@@ -202,7 +202,7 @@ def _mode_index(modes, mode):
 
 def _transmitted_force(system, f_hz, dynamic):
     """``sqrt(sum_e |F_e|^2)`` per unit torque at ``f_hz``: frequency-dependent rates, or static ones."""
-    from .active_input import force_outputs
+    from .active.limits import force_outputs
 
     if dynamic:
         H = np.asarray(system.frf([f_hz], outputs=force_outputs(system), inputs=["T"], method="direct").frdata)

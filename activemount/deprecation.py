@@ -30,7 +30,8 @@ __all__ = ["warn_renamed", "take_renamed", "renamed_keywords", "renamed_fields",
 
 #: Public names that moved, old dotted name -> new dotted name (the module that defines the name, or the
 #: package that re-exports it).  The io layer (0.1.0) moved every file format into :mod:`activemount.io`;
-#: the Table 1(a) reproduction moved to :mod:`activemount.reproductions`.  Names are unchanged.
+#: the Table 1(a) reproduction moved to :mod:`activemount.reproductions`; active control (actuator limits,
+#: the sinusoidal optimum, engines, feedforward, comparison) moved to :mod:`activemount.active`.  Names are unchanged.
 MOVED_NAMES = {
     # modules that no longer exist (shims: see MOVED_MODULES)
     "activemount.files.load_element": "activemount.io.load_element",
@@ -61,6 +62,69 @@ MOVED_NAMES = {
     "activemount.synthesis.design.register_plant_source": "activemount.io.register_plant_source",
     "activemount.synthesis.design.run_design": "activemount.io.run_design",
     "activemount.synthesis.design.weight_from_spec": "activemount.io.weight_from_spec",
+    # activemount.active_input -> activemount.active
+    "activemount.active_input.P_VAPOUR_PA": "activemount.active.P_VAPOUR_PA",
+    "activemount.active_input.ActuatorLimits": "activemount.active.ActuatorLimits",
+    "activemount.active_input.ActuatorCheck": "activemount.active.ActuatorCheck",
+    "activemount.active_input.SinusoidalInputResult": "activemount.active.SinusoidalInputResult",
+    "activemount.active_input.actuator_limits": "activemount.active.actuator_limits",
+    "activemount.active_input.check_actuators": "activemount.active.check_actuators",
+    "activemount.active_input.least_squares_bound": "activemount.active.least_squares_bound",
+    "activemount.active_input.optimal_sinusoidal_input": "activemount.active.optimal_sinusoidal_input",
+    "activemount.active_input.sinusoidal_response": "activemount.active.sinusoidal_response",
+    "activemount.active_input.project_onto_discs": "activemount.active.project_onto_discs",
+    "activemount.active_input.force_outputs": "activemount.active.force_outputs",
+    # activemount.feedforward -> activemount.active
+    "activemount.feedforward.simulate_fxlms": "activemount.active.feedforward.simulate_fxlms",
+    "activemount.feedforward.harmonic_fxlms": "activemount.active.feedforward.harmonic_fxlms",
+    "activemount.feedforward.order_sweep": "activemount.active.feedforward.order_sweep",
+    "activemount.feedforward.order_amplitudes": "activemount.active.feedforward.order_amplitudes",
+    "activemount.feedforward.convergence_cycles": "activemount.active.feedforward.convergence_cycles",
+    "activemount.feedforward.harmonic_convergence_cycles": "activemount.active.feedforward.harmonic_convergence_cycles",
+    "activemount.feedforward.sample_rate_rule": "activemount.active.feedforward.sample_rate_rule",
+    "activemount.feedforward.FxLMSInfo": "activemount.active.feedforward.FxLMSInfo",
+    "activemount.feedforward.HarmonicFxLMSResult": "activemount.active.feedforward.HarmonicFxLMSResult",
+    "activemount.feedforward.OrderSweepResult": "activemount.active.feedforward.OrderSweepResult",
+    "activemount.feedforward.EngineOrderResult": "activemount.active.feedforward.EngineOrderResult",
+    "activemount.feedforward.run_engine_orders": "activemount.active.feedforward.run_engine_orders",
+    "activemount.feedforward.FxLMSDivergenceError": "activemount.active.feedforward.FxLMSDivergenceError",
+    "activemount.feedforward.FxLMSDivergenceWarning": "activemount.active.feedforward.FxLMSDivergenceWarning",
+    "activemount.feedforward.DEFAULT_STEP_SIZE": "activemount.active.feedforward.DEFAULT_STEP_SIZE",
+    "activemount.feedforward.SAMPLES_PER_CYCLE": "activemount.active.feedforward.SAMPLES_PER_CYCLE",
+    # activemount.sdof -> activemount.active
+    "activemount.sdof.ActiveSDOF": "activemount.active.ActiveSDOF",
+    "activemount.sdof.STANDARD_GRAVITY": "activemount.active.sdof.STANDARD_GRAVITY",
+    # activemount.engine -> activemount.active
+    "activemount.engine.OrderTorque": "activemount.active.OrderTorque",
+    "activemount.engine.Engine": "activemount.active.Engine",
+    "activemount.engine.SpeedProfile": "activemount.active.SpeedProfile",
+    "activemount.engine.order_frequency_hz": "activemount.active.order_frequency_hz",
+    "activemount.engine.demodulate": "activemount.active.demodulate",
+    "activemount.engine.order_track": "activemount.active.order_track",
+    "activemount.engine.slider_crank_order_torques": "activemount.active.slider_crank_order_torques",
+    "activemount.engine.inline_four": "activemount.active.inline_four",
+    "activemount.engine.with_orders": "activemount.active.with_orders",
+    # activemount.comparison -> activemount.active
+    "activemount.comparison.ComparisonLine": "activemount.active.ComparisonLine",
+    "activemount.comparison.ActiveControlComparison": "activemount.active.ActiveControlComparison",
+    "activemount.comparison.EngineOrderComparison": "activemount.active.EngineOrderComparison",
+    "activemount.comparison.compare_active_control": "activemount.active.compare_active_control",
+    "activemount.comparison.compare_engine_orders": "activemount.active.compare_engine_orders",
+    "activemount.comparison.AMPLIFICATION_BAND_HZ": "activemount.active.comparison.AMPLIFICATION_BAND_HZ",
+    "activemount.comparison.BAND_POINTS": "activemount.active.comparison.BAND_POINTS",
+    "activemount.comparison.PLOT_POINTS": "activemount.active.comparison.PLOT_POINTS",
+    "activemount.comparison.TABLE_RPM": "activemount.active.comparison.TABLE_RPM",
+    # activemount.synthesis.device -> activemount.active
+    "activemount.synthesis.device.SystemDevice": "activemount.active.SystemDevice",
+    # activemount.cli.outputs -> activemount.io.outputs
+    "activemount.cli.outputs.check_outputs": "activemount.io.outputs.check_outputs",
+    "activemount.cli.outputs.check_output_file": "activemount.io.outputs.check_output_file",
+    "activemount.cli.outputs.check_figure_file": "activemount.io.outputs.check_figure_file",
+    "activemount.cli.outputs.check_output_dir": "activemount.io.outputs.check_output_dir",
+    "activemount.cli.outputs.figure_formats": "activemount.io.outputs.figure_formats",
+    "activemount.cli.outputs.FILE_OPTIONS": "activemount.io.outputs.FILE_OPTIONS",
+    "activemount.cli.outputs.FIGURE_OPTIONS": "activemount.io.outputs.FIGURE_OPTIONS",
+    "activemount.cli.outputs.INPUT_OPTIONS": "activemount.io.outputs.INPUT_OPTIONS",
     # packages and modules that remain
     "activemount.mounts.MODELS": "activemount.io.MODELS",
     "activemount.mounts.element_from_spec": "activemount.io.element_from_spec",
@@ -89,6 +153,7 @@ MOVED_NAMES = {
     "activemount.synthesis.register_plant_source": "activemount.io.register_plant_source",
     "activemount.synthesis.run_design": "activemount.io.run_design",
     "activemount.synthesis.weight_from_spec": "activemount.io.weight_from_spec",
+    "activemount.synthesis.SystemDevice": "activemount.active.SystemDevice",
 }
 
 #: Modules that moved, old module -> the module(s) that hold its names now.  Each old path is a shim
@@ -102,6 +167,14 @@ MOVED_MODULES = {
     "activemount.system.loader": ("activemount.io.system",),
     "activemount.sweep.spec": ("activemount.io.specs",),
     "activemount.synthesis.design": ("activemount.io.design",),
+    "activemount.active_input": ("activemount.active.limits", "activemount.active.sinusoidal",
+                                 "activemount.active.optimum"),
+    "activemount.feedforward": ("activemount.active.feedforward",),
+    "activemount.sdof": ("activemount.active.sdof",),
+    "activemount.engine": ("activemount.active.engine",),
+    "activemount.comparison": ("activemount.active.comparison",),
+    "activemount.synthesis.device": ("activemount.active.device",),
+    "activemount.cli.outputs": ("activemount.io.outputs",),
 }
 
 #: Modules whose frames are the look-up machinery, not the caller a warning should point at.

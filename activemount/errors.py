@@ -15,6 +15,7 @@ __all__ = [
     "SizeLimitError",
     "SystemFileError",
     "DataFileError",
+    "StudyOutputError",
     "NotRealizableError",
     "SynthesisError",
     "PreconditionError",
@@ -82,6 +83,10 @@ class DataFileError(ParameterError):
 
     The message names the file, the line and the column.
     """
+
+
+class StudyOutputError(ActiveMountError, OSError):
+    """An output folder cannot be written (the message names the path and the reason)."""
 
 
 class NotRealizableError(ActiveMountError, ValueError):

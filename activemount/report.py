@@ -205,11 +205,13 @@ _BAND_SOURCE = {"given": "given with --band-hz", "designs": "the band the design
 def _limit_words(lims):
     words = []
     for lim in lims or []:
-        parts = [f"stroke {1e3 * lim['stroke_m']:.3g} mm" if lim["stroke_m"] is not None else "no stroke limit"]
-        if lim["peak_force_n"] is not None:
-            parts.append(f"peak force {lim['peak_force_n']:.4g} N")
-        if lim["min_pressure_pa"] is not None:
-            parts.append(f"{lim['pressure_name']} above {lim['min_pressure_pa'] / 1e3:.3g} kPa absolute (cavitation)")
+        stroke = lim["stroke_limit_m"]
+        parts = [f"stroke {1e3 * stroke:.3g} mm" if stroke is not None else "no stroke limit"]
+        if lim["force_limit_n"] is not None:
+            parts.append(f"peak force {lim['force_limit_n']:.4g} N")
+        if lim["min_pressure_limit_pa"] is not None:
+            parts.append(f"{lim['pressure_name']} above {lim['min_pressure_limit_pa'] / 1e3:.3g} kPa absolute "
+                         "(cavitation)")
         words.append(f"{lim['input']}: " + ", ".join(parts))
     return "; ".join(words)
 

@@ -10,14 +10,14 @@ and the engine orders, and writes to a folder ``report.md``, a self-contained
 curves the plots show.
 
 Active control is compared on one objective and one band for every line
-(:func:`activemount.comparison.compare_active_control`): the objective is the
+(:func:`activemount.active.comparison.compare_active_control`): the objective is the
 force outputs the applied designs minimise (every transmitted force for the
 generic designs), the band ``band_hz`` if given, else the band the designs
 share.  Lines: the least-squares bound within the actuator's limits (which is
 the sinusoidal optimum within them) and each distinct controller (identical
 ones merged, and said so).  Engine orders
-(:func:`activemount.comparison.compare_engine_orders`): the representative
-inline four (:func:`activemount.engine.inline_four`) over
+(:func:`activemount.active.comparison.compare_engine_orders`): the representative
+inline four (:func:`activemount.active.engine.inline_four`) over
 :data:`DEFAULT_RPM`, per order passive, the bound, the converged filtered-x LMS
 with its convergence in cycles, and each controller.
 
@@ -37,14 +37,10 @@ synthesised once (:data:`DESIGN_CACHE_SIZE` kept per process).
 from __future__ import annotations
 
 import dataclasses
-import errno
 import hashlib
 import json
 import os
-import shutil
-import signal
 import sys
-import threading
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -53,7 +49,8 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .errors import ActiveMountError, ParameterError
+from .errors import ActiveMountError, ParameterError, StudyOutputError
+from .io.outputs import OutputFolder
 from .io.shipped import display_path, is_installed_copy, resolve_system, shipped_dir, source_note
 from .io.system import load_system
 from .results import dumps, json_safe
@@ -85,10 +82,6 @@ DEFAULT_DESIGNS_RULE = (
     "shipped design fits, H-infinity, H2 and LQG designs are built from this system's active inputs "
     "(activemount.study.default_design_specs).  The rule looks at signal names only, never at the system file's "
     "name or folder.")
-
-
-class StudyOutputError(ActiveMountError, OSError):
-    """The study's output folder cannot be written (the message names the path and the reason)."""
 
 
 class Progress:
@@ -286,7 +279,7 @@ def default_design_specs(system, band_hz):
     list of (str, str, dict)
         ``(name, objective, keyword arguments of generalized_plant)`` per design.
     """
-    from .active_input import force_outputs
+    from .active.limits import force_outputs
     from .io.design import weight_from_spec
 
     active = system.active_inputs
@@ -343,7 +336,7 @@ def _plan_designs(system, system_path, design_files):
 
 def _objective_and_band(system, plan, band_hz):
     """The comparison's objective (force outputs), band and where each came from (said in the report)."""
-    from .active_input import force_outputs
+    from .active.limits import force_outputs
 
     forces = force_outputs(system)
     notes = []
@@ -458,210 +451,6 @@ def _identical_controllers(designs, f_hz, rtol=1e-6):
     return groups
 
 
-# ------------------------------------------------------------------ output folder
-def _write_error(path, exc):
-    reason = exc.strerror or str(exc)
-    return StudyOutputError(f"{path}: cannot write the study ({reason})")
-
-
-class _OutputFolder:
-    """The study's folder, written atomically under a lock.
-
-    Files go into a temporary folder beside ``out`` (same file system); when
-    all are written, the temporary folder replaces ``out`` in one rename
-    (an atomic exchange where the kernel offers it).  A lock file beside
-    ``out`` (``.<name>.lock``, ``flock``) keeps a second study out; a signal
-    (SIGTERM, SIGHUP) or an error removes the temporary folder and leaves
-    ``out`` as it was.
-    """
-
-    def __init__(self, out):
-        self.given = out
-        self.out = Path(out).absolute()
-        self.parent = self.out.parent
-        self.name = self.out.name
-        self.lock_path = self.parent / f".{self.name}.lock"
-        self.tmp = None
-        self._fd = None
-        self._handlers = {}
-
-    # -- before any work
-    def check(self):
-        """Refuse an ``out`` that is not a folder, or a folder that holds anything but a previous study."""
-        out = self.out
-        from .cli.outputs import check_output_dir
-
-        check_output_dir(self.given, "--out")
-        if not self.name or out == Path(out.anchor):
-            raise ParameterError(f"--out: '{out}' cannot be a study folder")
-        if out.exists() and not out.is_dir():
-            raise ParameterError(f"--out: '{out}' exists and is not a folder")
-        if out.is_dir():
-            extra = self._foreign_entries()
-            if extra:
-                raise ParameterError(f"--out: '{out}' holds {', '.join(sorted(extra)[:3])}, which no study wrote; "
-                                     "the study replaces the whole folder, so give a new or a study folder")
-        parent = next((p for p in [self.parent, *self.parent.parents] if p.exists()), None)
-        if parent is None or not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-            raise StudyOutputError(f"{parent}: cannot write the study (permission denied or not a folder)")
-
-    def _foreign_entries(self):
-        entries = {p.name for p in self.out.iterdir()}
-        if not entries:
-            return set()
-        try:
-            previous = json.loads((self.out / "results.json").read_text())
-            listed = set(previous.get("files", [])) if isinstance(previous, dict) and "activemount_version" in \
-                previous else None
-        except (OSError, ValueError):
-            listed = None
-        if listed is None:
-            return entries
-        return entries - listed - {"results.json"}
-
-    # -- the run
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
-                if sig is not None:
-                    self._handlers[sig] = signal.signal(sig, _raise_exit)
-        try:
-            self.parent.mkdir(parents=True, exist_ok=True)
-            self._lock()
-            self._clean_stale()
-            # os.mkdir (not mkdtemp): the folder gets the permissions any folder the user makes gets
-            self.tmp = self.parent / f".{self.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-            os.mkdir(self.tmp)
-        except StudyOutputError:
-            self._release()
-            raise
-        except OSError as exc:
-            self._release()
-            raise _write_error(Path(exc.filename) if exc.filename else self.parent, exc) from None
-        return self
-
-    def __exit__(self, exc_type, exc, tb):
-        self._release()
-        if isinstance(exc, OSError) and not isinstance(exc, ActiveMountError):
-            raise _write_error(Path(exc.filename) if exc.filename else self.out, exc) from None
-        return False
-
-    def _release(self):
-        """Remove the temporary folder (if any), unlock, restore the signal handlers."""
-        if self.tmp is not None and self.tmp.exists():
-            shutil.rmtree(self.tmp, ignore_errors=True)
-        self._unlock()
-        for sig, handler in self._handlers.items():
-            signal.signal(sig, handler)
-        self._handlers = {}
-
-    def path(self, name):
-        """Where to write file ``name`` now (inside the temporary folder)."""
-        return self.tmp / name
-
-    def write(self, name, writer):
-        """Run ``writer(path)`` for file ``name``; an ``OSError`` becomes a :class:`StudyOutputError` naming it."""
-        p = self.path(name)
-        try:
-            writer(p)
-        except OSError as exc:
-            raise _write_error(self.out / name, exc) from None
-        return self.out / name
-
-    def commit(self):
-        """Put the complete temporary folder in place of ``out``."""
-        try:
-            if not self.out.exists():
-                os.rename(self.tmp, self.out)
-            elif _exchange(self.tmp, self.out):
-                shutil.rmtree(self.tmp, ignore_errors=True)  # the previous study, now in the temporary name
-            else:
-                backup = self.parent / f".{self.name}.old-{os.getpid()}"
-                os.rename(self.out, backup)
-                os.rename(self.tmp, self.out)
-                shutil.rmtree(backup, ignore_errors=True)
-        except OSError as exc:
-            raise _write_error(self.out, exc) from None
-        self.tmp = None
-
-    # -- lock
-    def _lock(self):
-        try:
-            import fcntl
-        except ImportError:  # pragma: no cover - not POSIX: an exclusive lock file
-            try:
-                self._fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o644)
-            except FileExistsError:
-                raise StudyOutputError(f"{self.out}: another study is writing this folder (lock file "
-                                       f"{self.lock_path}; remove it if no study runs)") from None
-        else:
-            while True:
-                fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
-                try:
-                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                except OSError as exc:
-                    if exc.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
-                        os.close(fd)
-                        raise
-                    holder = os.read(fd, 64).decode("ascii", "replace").strip() or "?"
-                    os.close(fd)
-                    raise StudyOutputError(f"{self.out}: another study (pid {holder}) is writing this folder; wait "
-                                           "for it to finish or give another --out") from None
-                # The holder before us may have removed the file after we opened it: lock the file on disk.
-                try:
-                    same = os.path.samestat(os.fstat(fd), os.stat(self.lock_path))
-                except FileNotFoundError:
-                    same = False
-                if same:
-                    self._fd = fd
-                    break
-                os.close(fd)
-        os.ftruncate(self._fd, 0)
-        os.write(self._fd, f"{os.getpid()}\n".encode())
-
-    def _unlock(self):
-        if self._fd is not None:
-            try:
-                os.unlink(self.lock_path)  # while still holding it, so no one locks a removed file
-            except OSError:
-                pass
-            os.close(self._fd)
-            self._fd = None
-
-    def _clean_stale(self):
-        """Leftovers of a study killed outright (we hold the lock, so no one else is writing them)."""
-        for p in self.parent.glob(f".{self.name}.old-*"):
-            if not self.out.exists():  # killed between the two renames: the backup is the previous study
-                os.rename(p, self.out)
-            else:
-                shutil.rmtree(p, ignore_errors=True)
-        for p in self.parent.glob(f".{self.name}.tmp-*"):
-            shutil.rmtree(p, ignore_errors=True)
-
-
-def _raise_exit(signum, frame):
-    raise SystemExit(128 + signum)
-
-
-def _exchange(a, b):
-    """Swap two paths atomically (Linux ``renameat2(RENAME_EXCHANGE)``); ``False`` where not available."""
-    if not sys.platform.startswith("linux"):
-        return False
-    import ctypes
-
-    try:
-        fn = ctypes.CDLL(None, use_errno=True).renameat2
-    except (OSError, AttributeError):
-        return False
-    at_fdcwd, rename_exchange = -100, 2
-    if fn(at_fdcwd, os.fsencode(str(a)), at_fdcwd, os.fsencode(str(b)), rename_exchange) == 0:
-        return True
-    err = ctypes.get_errno()
-    if err in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP, errno.EXDEV):
-        return False
-    raise OSError(err, os.strerror(err), str(b))
-
-
 # ------------------------------------------------------------------ the study, step by step
 STEPS = ["load system", "mounts and static deflection", "real modes", "complex modes", "requirements and notes",
          "decoupling", "FRFs (two methods)", "controller designs", "active control", "engine orders", "plots",
@@ -677,7 +466,7 @@ class _Plan:
     settings: StudySettings
     requirements: object
     designs: _DesignPlan
-    folder: _OutputFolder
+    folder: OutputFolder
     objective: list
     objective_how: str
     notes: list
@@ -707,7 +496,7 @@ def _plan(system, out_dir, *, torque_nm, band_hz, f_max_hz, static_torque_nm, re
     objective, how, band, band_source, notes = _objective_and_band(sysobj, plan, band_hz)
     settings = StudySettings(torque_nm=torque_nm, band_hz=band, f_max_hz=f_max_hz,
                              static_torque_nm=static_torque_nm, gravity=gravity, band_source=band_source)
-    folder = _OutputFolder(out_dir)
+    folder = OutputFolder(out_dir)
     folder.check()
     return _Plan(path=Path(path), system=sysobj, settings=settings, requirements=req, designs=plan, folder=folder,
                  objective=objective, objective_how=how, notes=notes, description=data.get("description", ""),
@@ -732,7 +521,7 @@ def _system_info(plan):
 
 def _passive_spectra(system, f, T0):
     """Transmitted forces (N) at torque ``T0`` by direct inversion and, when realizable, by the state space."""
-    from .active_input import force_outputs
+    from .active.limits import force_outputs
 
     forces = force_outputs(system)
     H_direct = np.asarray(system.frf(f, outputs=forces, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
@@ -816,6 +605,8 @@ def _note_step(topic, fn, *args):
 
 def _compute(plan, prog):
     """Every analysis of the study: ``(results dict, objects for the plots)``."""
+    from .active.comparison import compare_active_control, compare_engine_orders
+    from .active.engine import inline_four
     from .assessment import (
         check_requirements,
         frequency_shift_notes,
@@ -823,8 +614,6 @@ def _compute(plan, prog):
         negative_energy_notes,
         static_deflection,
     )
-    from .comparison import compare_active_control, compare_engine_orders
-    from .engine import inline_four
 
     s, st = plan.system, plan.settings
     band, T0 = st.band_hz, st.torque_nm
@@ -864,7 +653,7 @@ def _compute(plan, prog):
     prog.step("controller designs")
     device = None
     if s.active_inputs:
-        from .synthesis.device import SystemDevice
+        from .active.device import SystemDevice
 
         device = SystemDevice(s, static_torque_nm=st.static_torque_nm)  # one device: limits and bounds shared
     designs, same_content = _synthesise(plan.designs, s, band, device) if plan.designs.source != "none" else \

@@ -9,7 +9,7 @@ Targets (issue 13):
   at least 20 times faster than real time.
 
 Everything is measured in this run.  The bound is
-:func:`activemount.active_input.least_squares_bound` with the actuator's stroke
+:func:`activemount.active.optimum.least_squares_bound` with the actuator's stroke
 (1 mm) as the only limit, at the order frequency, for the same torque; the
 FxLMS figure is the error cost demodulated over the last quarter of a 4 s run
 (whole revolutions).  A case with a 0.1 mm stroke, where the limit binds, shows
@@ -35,9 +35,9 @@ import time
 import numpy as np
 
 import activemount as am
-from activemount.active_input import least_squares_bound
-from activemount.engine import SpeedProfile, inline_four
-from activemount.feedforward import (
+from activemount.active import least_squares_bound
+from activemount.active.engine import SpeedProfile, inline_four
+from activemount.active.feedforward import (
     _discrete,
     convergence_cycles,
     harmonic_fxlms,
@@ -97,10 +97,10 @@ def main(repeat=3):
     for rpm in (900.0, 1500.0):
         for theta in (0.0, 60.0):
             for cap in (1e-3, 1e-4):
-                lim = {"stroke_m": cap}
+                lim = {"stroke_limit_m": cap}
                 h = harmonic_fxlms(system, rpm, outputs=FOUR, limits=lim, secondary_path_error_deg=theta)
                 b = least_squares_bound(system, h.f_hz, outputs=FOUR, torque_nm=100.0,
-                                        limits={"stroke_m": cap, "cavitation": False, "peak_force_n": None})
+                                        limits={"stroke_limit_m": cap, "cavitation": False, "force_limit_n": None})
                 r = simulate_fxlms(system, rpm, outputs=FOUR, t_end_s=4.0, limits=lim,
                                    secondary_path_error_deg=theta)
                 cost, stroke = td_cost(r)

@@ -71,7 +71,7 @@ def main(rounds=3):
 
     s = am.load_system(Path(__file__).resolve().parents[1] / "systems" / "powertrain_1active_3passive.toml")
     f = np.linspace(0.5, 200.0, 400)
-    from activemount.active_input import force_outputs
+    from activemount.active import force_outputs
 
     forces = force_outputs(s)
     H_direct = np.asarray(s.frf(f, outputs=forces, inputs=["T"], method="direct").frdata)[:, 0, :]

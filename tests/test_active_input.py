@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import activemount as am
-from activemount.active_input import (
+from activemount.active import (
     P_VAPOUR_PA,
     actuator_limits,
     check_actuators,
@@ -112,9 +112,9 @@ def test_stroke_limit_active_and_respected(active_system):
 
 @pytest.mark.parametrize("torque, f, limits, binding", [
     (100.0, 7.0, "device", "stroke"),
-    (100.0, 7.0, {"stroke_m": None}, "pressure"),
+    (100.0, 7.0, {"stroke_limit_m": None}, "pressure"),
     (300.0, 15.0, "device", "stroke+pressure"),
-    (1000.0, 20.0, {"stroke_m": 3e-3}, "stroke+pressure"),
+    (1000.0, 20.0, {"stroke_limit_m": 3e-3}, "stroke+pressure"),
 ], ids=["stroke", "pressure", "stroke+pressure", "wide-stroke+pressure"])
 def test_constrained_bound_against_brute_force(active_system, ss_frf, torque, f, limits, binding):
     res = least_squares_bound(active_system, [f], outputs=FOUR, torque_nm=torque, limits=limits)
@@ -125,15 +125,15 @@ def test_constrained_bound_against_brute_force(active_system, ss_frf, torque, f,
     # Every disc in closed form from the state-space FRFs: dense grid over the complex plane of u.
     cap_p = P_ATM + lim.static_pressure_pa - P_VAPOUR_PA  # pressure amplitude before cavitation
     c_p, r_p = -Hp[0] * torque / Hp[1], cap_p / abs(Hp[1])
-    centre, half = (0.0, lim.stroke_m) if lim.stroke_m is not None else (c_p, r_p)
+    centre, half = (0.0, lim.stroke_limit_m) if lim.stroke_limit_m is not None else (c_p, r_p)
     n = 1601
     x = np.linspace(-1, 1, n) * half * 1.001
     U = centre + x[None, :] + 1j * x[:, None]
     ok = np.abs(Hp[0] * torque + Hp[1] * U) <= cap_p
     force = abs(lim.static_force_n) + ACTIVE_MOUNT_D.A_A * np.abs(Hp[0] * torque + Hp[1] * U)
-    ok &= force <= lim.peak_force_n
-    if lim.stroke_m is not None:
-        ok &= np.abs(Hx[1] * U) <= lim.stroke_m
+    ok &= force <= lim.force_limit_n
+    if lim.stroke_limit_m is not None:
+        ok &= np.abs(Hx[1] * U) <= lim.stroke_limit_m
     cost = np.zeros(U.shape)
     for row in H:
         cost += np.abs(row[0] * torque + row[1] * U) ** 2
@@ -145,7 +145,7 @@ def test_constrained_bound_against_brute_force(active_system, ss_frf, torque, f,
     assert res.check.ok[0]                                                 # the optimum itself is feasible
     # the binding limits hold with equality
     if "stroke" in binding:
-        assert res.X_A[0, 0] == pytest.approx(lim.stroke_m, rel=1e-7)
+        assert res.X_A[0, 0] == pytest.approx(lim.stroke_limit_m, rel=1e-7)
     if "pressure" in binding:
         assert res.check.cavitation_margin_pa[0, 0] == pytest.approx(0.0, abs=1e-6 * P_ATM)
 
@@ -170,12 +170,12 @@ def test_static_pressure_and_limits_closed_form(active_system):
     assert lim.static_force_n == pytest.approx(e.A_A * lim.static_pressure_pa, rel=1e-9)
     assert lim.pressure_amplitude_limit_pa == pytest.approx(P_ATM + lim.static_pressure_pa - P_VAPOUR_PA)
     # Exact parameter values, not tolerances.
-    assert (lim.stroke_m, lim.peak_force_n, lim.min_pressure_pa) == (1e-3, 200.0, P_VAPOUR_PA)
-    over = actuator_limits(active_system, {"stroke_m": 2e-3, "engine_u": {"peak_force_n": None}})[0]
+    assert (lim.stroke_limit_m, lim.force_limit_n, lim.min_pressure_limit_pa) == (1e-3, 200.0, P_VAPOUR_PA)
+    over = actuator_limits(active_system, {"stroke_limit_m": 2e-3, "engine_u": {"force_limit_n": None}})[0]
     # Exact parameter values, not tolerances.
-    assert (over.stroke_m, over.peak_force_n) == (2e-3, None)
+    assert (over.stroke_limit_m, over.force_limit_n) == (2e-3, None)
     none = actuator_limits(active_system, None)[0]
-    assert (none.stroke_m, none.peak_force_n, none.min_pressure_pa) == (None, None, None)
+    assert (none.stroke_limit_m, none.force_limit_n, none.min_pressure_limit_pa) == (None, None, None)
     # a static torque changes the static deflection and with it the static pressure
     tq = actuator_limits(active_system, static_torque_nm=150.0)[0]
     _, d150 = active_system.static_deflection(torque_nm=150.0)
@@ -258,8 +258,8 @@ def test_two_actuators_cone_program_against_independent_optimiser(active_system)
         # Two lstsq of one 4x2 system: round-off x cond(H_u)^2 at worst; 1e-6 leaves room for near-parallel actuators.
         np.testing.assert_allclose(free.command[:, k], U, rtol=1e-6)
     cap = 0.5 * float(np.min(free.X_A))
-    res = least_squares_bound(two, f, outputs=FOUR, limits={"stroke_m": cap, "cavitation": False,
-                                                            "peak_force_n": None})
+    res = least_squares_bound(two, f, outputs=FOUR, limits={"stroke_limit_m": cap, "cavitation": False,
+                                                            "force_limit_n": None})
     # The cone program's constraints hold to Clarabel's feasibility tolerance 1e-8 (scaled to 1): 1e-6 leaves margin.
     assert np.all(res.X_A <= cap * (1 + 1e-6)) and res.stroke_limited.any()
     for k in range(len(f)):
@@ -296,7 +296,7 @@ def test_torque_scales_linearly(active_system):
     (dict(torque_nm=-1.0), r"'torque_nm' .*positive"),
     (dict(limits="strict"), r"'limits' = 'strict' .*'device', None"),
     (dict(limits={"stroke": 1e-3}), r"limits: unknown key 'stroke'"),
-    (dict(limits={"stroke_m": -1.0}), r"'limits\['stroke_m'\]' = -1 .*positive"),
+    (dict(limits={"stroke_limit_m": -1.0}), r"'limits\['stroke_limit_m'\]' = -1 .*positive"),
     (dict(limits={"cavitation": "yes"}), r"'cavitation'\] = 'yes' .*true or false"),
     (dict(limits={"engine_u": 1.0}), r"limits\['engine_u'\] = 1.0 .*must be a dict"),
 ], ids=["zero-stroke", "negative-stroke", "unknown-output", "zero-weights", "negative-torque", "limits-word",

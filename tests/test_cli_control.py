@@ -62,7 +62,7 @@ def test_steady_speed_and_a_torque_amplitude(tmp_path, capsys):
      r"300-6000 rpm is outside the engine's torque tables \(500-7000 rpm\)"),
     ("torque_nm = 100.0\n" + GOOD_SPEED + "[fxlms]\nstep = 0.1\n", r"key 'fxlms': unknown key 'step'"),
     ("torque_nm = 100.0\n" + GOOD_SPEED + "[fxlms]\nstep_size = 3.0\n", r"'step_size' = 3 .*at most 1"),
-    ("torque_nm = 100.0\n" + GOOD_SPEED + "[limits]\nstroke_m = -1.0\n", r"key 'limits': .*positive"),
+    ("torque_nm = 100.0\n" + GOOD_SPEED + "[limits]\nstroke_limit_m = -1.0\n", r"key 'limits': .*positive"),
     ("torque_nm = 100.0\n" + GOOD_SPEED + "[sweep]\npoints = 1\n", r"'sweep.points' = 1 must be a whole number"),
     ("torque_nm = 100.0\nspeed = 3\n", r"key 'speed' = 3 must be a table"),
     ("[engine]\norders = [{order = 2.0, rpm = [600.0, 500.0], amplitude_nm = [1.0, 1.0]}]\n" + GOOD_SPEED,

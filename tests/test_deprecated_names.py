@@ -91,6 +91,85 @@ activemount.mounts.transient.Table1Row                    activemount.reproducti
 activemount.mounts.transient.table1_comparison            activemount.reproductions.table1_comparison
 ========================================================  ==============================================================
 
+Modules moved into :mod:`activemount.active` and :mod:`activemount.io.outputs` (issue 23), now shims:
+
+========================================================  ==============================================================
+old module                                                successors
+========================================================  ==============================================================
+activemount.active_input                                  activemount.active.limits, activemount.active.sinusoidal,
+                                                          activemount.active.optimum
+activemount.feedforward                                   activemount.active.feedforward
+activemount.sdof                                          activemount.active.sdof
+activemount.engine                                        activemount.active.engine
+activemount.comparison                                    activemount.active.comparison
+activemount.synthesis.device                              activemount.active.device
+activemount.cli.outputs                                   activemount.io.outputs
+========================================================  ==============================================================
+
+Names moved with them (issue 23); names and objects unchanged:
+
+========================================================  ==============================================================
+old                                                       new
+========================================================  ==============================================================
+activemount.active_input.P_VAPOUR_PA                      activemount.active.P_VAPOUR_PA
+activemount.active_input.ActuatorLimits                   activemount.active.ActuatorLimits
+activemount.active_input.ActuatorCheck                    activemount.active.ActuatorCheck
+activemount.active_input.SinusoidalInputResult            activemount.active.SinusoidalInputResult
+activemount.active_input.actuator_limits                  activemount.active.actuator_limits
+activemount.active_input.check_actuators                  activemount.active.check_actuators
+activemount.active_input.least_squares_bound              activemount.active.least_squares_bound
+activemount.active_input.optimal_sinusoidal_input         activemount.active.optimal_sinusoidal_input
+activemount.active_input.sinusoidal_response              activemount.active.sinusoidal_response
+activemount.active_input.project_onto_discs               activemount.active.project_onto_discs
+activemount.active_input.force_outputs                    activemount.active.force_outputs
+activemount.feedforward.simulate_fxlms                    activemount.active.feedforward.simulate_fxlms
+activemount.feedforward.harmonic_fxlms                    activemount.active.feedforward.harmonic_fxlms
+activemount.feedforward.order_sweep                       activemount.active.feedforward.order_sweep
+activemount.feedforward.order_amplitudes                  activemount.active.feedforward.order_amplitudes
+activemount.feedforward.convergence_cycles                activemount.active.feedforward.convergence_cycles
+activemount.feedforward.harmonic_convergence_cycles       activemount.active.feedforward.harmonic_convergence_cycles
+activemount.feedforward.sample_rate_rule                  activemount.active.feedforward.sample_rate_rule
+activemount.feedforward.FxLMSInfo                         activemount.active.feedforward.FxLMSInfo
+activemount.feedforward.HarmonicFxLMSResult               activemount.active.feedforward.HarmonicFxLMSResult
+activemount.feedforward.OrderSweepResult                  activemount.active.feedforward.OrderSweepResult
+activemount.feedforward.EngineOrderResult                 activemount.active.feedforward.EngineOrderResult
+activemount.feedforward.run_engine_orders                 activemount.active.feedforward.run_engine_orders
+activemount.feedforward.FxLMSDivergenceError              activemount.active.feedforward.FxLMSDivergenceError
+activemount.feedforward.FxLMSDivergenceWarning            activemount.active.feedforward.FxLMSDivergenceWarning
+activemount.feedforward.DEFAULT_STEP_SIZE                 activemount.active.feedforward.DEFAULT_STEP_SIZE
+activemount.feedforward.SAMPLES_PER_CYCLE                 activemount.active.feedforward.SAMPLES_PER_CYCLE
+activemount.sdof.ActiveSDOF                               activemount.active.ActiveSDOF
+activemount.sdof.STANDARD_GRAVITY                         activemount.active.sdof.STANDARD_GRAVITY
+activemount.engine.OrderTorque                            activemount.active.OrderTorque
+activemount.engine.Engine                                 activemount.active.Engine
+activemount.engine.SpeedProfile                           activemount.active.SpeedProfile
+activemount.engine.order_frequency_hz                     activemount.active.order_frequency_hz
+activemount.engine.demodulate                             activemount.active.demodulate
+activemount.engine.order_track                            activemount.active.order_track
+activemount.engine.slider_crank_order_torques             activemount.active.slider_crank_order_torques
+activemount.engine.inline_four                            activemount.active.inline_four
+activemount.engine.with_orders                            activemount.active.with_orders
+activemount.comparison.ComparisonLine                     activemount.active.ComparisonLine
+activemount.comparison.ActiveControlComparison            activemount.active.ActiveControlComparison
+activemount.comparison.EngineOrderComparison              activemount.active.EngineOrderComparison
+activemount.comparison.compare_active_control             activemount.active.compare_active_control
+activemount.comparison.compare_engine_orders              activemount.active.compare_engine_orders
+activemount.comparison.AMPLIFICATION_BAND_HZ              activemount.active.comparison.AMPLIFICATION_BAND_HZ
+activemount.comparison.BAND_POINTS                        activemount.active.comparison.BAND_POINTS
+activemount.comparison.PLOT_POINTS                        activemount.active.comparison.PLOT_POINTS
+activemount.comparison.TABLE_RPM                          activemount.active.comparison.TABLE_RPM
+activemount.synthesis.device.SystemDevice                 activemount.active.SystemDevice
+activemount.cli.outputs.check_outputs                     activemount.io.outputs.check_outputs
+activemount.cli.outputs.check_output_file                 activemount.io.outputs.check_output_file
+activemount.cli.outputs.check_figure_file                 activemount.io.outputs.check_figure_file
+activemount.cli.outputs.check_output_dir                  activemount.io.outputs.check_output_dir
+activemount.cli.outputs.figure_formats                    activemount.io.outputs.figure_formats
+activemount.cli.outputs.FILE_OPTIONS                      activemount.io.outputs.FILE_OPTIONS
+activemount.cli.outputs.FIGURE_OPTIONS                    activemount.io.outputs.FIGURE_OPTIONS
+activemount.cli.outputs.INPUT_OPTIONS                     activemount.io.outputs.INPUT_OPTIONS
+activemount.synthesis.SystemDevice                        activemount.active.SystemDevice
+========================================================  ==============================================================
+
 Changed call forms: ``estimate_quasilinear(path)`` (a file path for ``data``;
 now a :class:`~activemount.mounts.StiffnessData`) and
 ``StiffnessData.write_csv(path)`` (now ``activemount.io.write_stiffness_data``)
@@ -241,7 +320,7 @@ def active_system():
 
 
 def test_torque_keyword_is_deprecated_for_torque_nm(active_system):
-    from activemount.active_input import optimal_sinusoidal_input, sinusoidal_response
+    from activemount.active import optimal_sinusoidal_input, sinusoidal_response
 
     f = np.linspace(5.0, 50.0, 10)
     new = optimal_sinusoidal_input(active_system, f, torque_nm=80.0)
@@ -262,9 +341,9 @@ def test_torque_keyword_is_deprecated_for_torque_nm(active_system):
 
 
 def test_axes_keyword_is_deprecated_for_ax(active_system):
-    from activemount.active_input import optimal_sinusoidal_input
+    from activemount.active import optimal_sinusoidal_input
+    from activemount.active.sdof import ActiveSDOF
     from activemount.plotting import new_figure, plot_cross_point, plot_stiffness
-    from activemount.sdof import ActiveSDOF
 
     fig, axs = new_figure(2, 1)
     with pytest.warns(DeprecationWarning, match="plot_stiffness: keyword 'axes' is deprecated; use 'ax'"):
@@ -334,16 +413,20 @@ def test_table1_dict_keys_and_plot_keyword_seed_are_deprecated():
 # ------------------------------------------------- moved names and modules (issue 22)
 def _inventory():
     """(names, modules) of the tables in this module's docstring: {old: new} and {old module: (successors,)}."""
-    names, modules, kind = {}, {}, None
+    names, modules, kind, last = {}, {}, None, None
     for line in __doc__.splitlines():
         words = line.split()
+        if line[:1] == " " and kind == "modules" and last:  # a successor list continued on the next line
+            modules[last] += tuple(n.strip() for n in " ".join(words).split(",") if n.strip())
+            continue
         if words[:1] in (["old"], ["old", "module"]) or not words or line.startswith("="):
             kind = {"old module": "modules", "old new": "names"}.get(" ".join(words[:2]), kind)
             continue
         if len(words) >= 2 and words[0].startswith("activemount.") and kind:
             old, new = words[0], " ".join(words[1:])
             if kind == "modules":
-                modules[old] = tuple(n.strip() for n in new.split(","))
+                modules[old] = tuple(n.strip() for n in new.split(",") if n.strip())
+                last = old
             else:
                 names[old] = new
     return names, modules
@@ -366,12 +449,12 @@ def _from_import(module, name):
 
 
 def test_the_inventory_is_the_one_the_package_uses():
-    assert len(NAMES_MOVED) == 55 and len(MODULES_MOVED) == 7  # the docstring tables parsed in full
+    assert len(NAMES_MOVED) == 112 and len(MODULES_MOVED) == 14  # the docstring tables parsed in full
     assert NAMES_MOVED == MOVED_NAMES
     assert MODULES_MOVED == MOVED_MODULES
     # the 18 names and 7 modules the io layer removed without a shim, as issue 22 counts them
     io_layer = [o for o, n in NAMES_MOVED.items() if o.rsplit(".", 1)[0] not in MODULES_MOVED
-                and not n.startswith("activemount.reproductions.")]
+                and not n.startswith(("activemount.reproductions.", "activemount.active."))]
     assert len(io_layer) == 18, io_layer
 
 
@@ -540,3 +623,67 @@ def test_every_subpackage_and_public_module_is_an_attribute_of_its_package():
                          text=True, timeout=120, cwd=REPO)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == ""
+
+
+# ------------------------------------------------ a limit is named *_limit_* (issue 23)
+LIMIT_RENAMES = {"stroke_m": "stroke_limit_m", "peak_force_n": "force_limit_n",
+                 "min_pressure_pa": "min_pressure_limit_pa"}
+
+
+@pytest.mark.parametrize("old, new", sorted(LIMIT_RENAMES.items()), ids=sorted(LIMIT_RENAMES))
+def test_actuator_limit_fields_keep_their_old_names(active_system, old, new):
+    from activemount.active import ActuatorLimits, actuator_limits
+
+    lim = actuator_limits(active_system)[0]
+    with pytest.warns(DeprecationWarning, match=f"ActuatorLimits: attribute '{old}' is deprecated; use '{new}'"):
+        assert getattr(lim, old) == getattr(lim, new)
+    fields = {f.name: getattr(lim, f.name) for f in dataclasses.fields(lim)}
+    fields[old] = fields.pop(new)
+    with pytest.warns(DeprecationWarning, match=f"ActuatorLimits: keyword '{old}' is deprecated"):
+        assert ActuatorLimits(**fields) == lim
+    fields[new] = fields[old]
+    with pytest.raises(ParameterError, match=f"'{old}' \\(deprecated\\) and '{new}'"):
+        ActuatorLimits(**fields)
+
+
+@pytest.mark.parametrize("old, new, value", [("stroke_m", "stroke_limit_m", 2e-3),
+                                             ("peak_force_n", "force_limit_n", 150.0),
+                                             ("min_pressure_pa", "min_pressure_limit_pa", 5e3)],
+                         ids=["stroke", "force", "pressure"])
+def test_old_keys_of_a_limits_dict_warn_and_give_the_same_limits(active_system, old, new, value):
+    from activemount.active import actuator_limits
+
+    with pytest.warns(DeprecationWarning, match=f"limits: key '{old}' is deprecated; use '{new}'"):
+        common = actuator_limits(active_system, {old: value})
+    with pytest.warns(DeprecationWarning, match=f"limits\\['engine_u'\\]: key '{old}' is deprecated"):
+        per_input = actuator_limits(active_system, {"engine_u": {old: value}})
+    assert common == per_input == actuator_limits(active_system, {new: value})
+    assert getattr(common[0], new) == value
+
+
+def test_old_limit_key_of_a_control_file_warns_naming_the_file(tmp_path):
+    from activemount.io.control import load_control_spec
+
+    from helpers import REPO
+
+    text = (REPO / "designs" / "engine_orders.toml").read_text().replace(
+        'system = "../systems/', f'system = "{(REPO / "systems").as_posix()}/')
+    new = tmp_path / "new.toml"
+    new.write_text(text + "\n[limits]\nstroke_limit_m = 0.5e-3\n")
+    old = tmp_path / "old.toml"
+    old.write_text(text + "\n[limits]\nstroke_m = 0.5e-3\n")
+    with pytest.warns(DeprecationWarning, match=f"{re.escape(str(old))}.*key 'stroke_m' is deprecated; "
+                                                "use 'stroke_limit_m'"):
+        spec = load_control_spec(old)
+    # exact: the value is the one written in the file, under its current key
+    assert spec.limits == load_control_spec(new).limits == {"stroke_limit_m": 0.5e-3}
+
+
+def test_device_bound_keeps_the_stroke_keyword(active_system):
+    from activemount.active import SystemDevice
+
+    device = SystemDevice(active_system)
+    f = np.linspace(10.0, 40.0, 4)
+    with pytest.warns(DeprecationWarning, match="keyword 'stroke_m' is deprecated; use 'stroke_limit_m'"):
+        old = device.bound(f, ["engine_Fr"], 100.0, stroke_m=0.5e-3)
+    assert old is device.bound(f, ["engine_Fr"], 100.0, stroke_limit_m=0.5e-3)  # the same cached bound

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from activemount.engine import (
+from activemount.active.engine import (
     Engine,
     OrderTorque,
     SpeedProfile,

@@ -8,14 +8,11 @@ import numpy as np
 import pytest
 
 import activemount as am
-from activemount.active_input import least_squares_bound
-from activemount.engine import SpeedProfile, inline_four, order_track
-from activemount.errors import ParameterError
-from activemount.feedforward import (
+from activemount.active import least_squares_bound
+from activemount.active.engine import SpeedProfile, inline_four, order_track
+from activemount.active.feedforward import (
     FxLMSDivergenceError,
     FxLMSDivergenceWarning,
-    _discrete,
-    _simulate_open,
     convergence_cycles,
     harmonic_convergence_cycles,
     harmonic_fxlms,
@@ -24,6 +21,8 @@ from activemount.feedforward import (
     sample_rate_rule,
     simulate_fxlms,
 )
+from activemount.active.feedforward.common import _discrete, _simulate_open
+from activemount.errors import ParameterError
 
 from helpers import REPO
 
@@ -90,7 +89,7 @@ def test_converges_to_the_harmonic_fixed_point_which_is_the_bound(system, rpm):
 
 
 def test_stroke_limited_fixed_point_is_the_stroke_limited_bound(system):
-    lim = {"stroke_m": 0.1e-3}
+    lim = {"stroke_limit_m": 0.1e-3}
     h = harmonic_fxlms(system, 900.0, outputs=FOUR, limits=lim)
     assert h.bound.active_limit[0, 0] == "stroke"
     # exact model: the projected fixed point is the radial projection, the stroke-limited bound
@@ -117,7 +116,7 @@ def test_phase_error_below_90_degrees_still_converges(system):
 
 
 def test_phase_error_with_a_binding_stroke_gives_the_biased_fixed_point(system):
-    lim = {"stroke_m": 0.1e-3}
+    lim = {"stroke_limit_m": 0.1e-3}
     h = harmonic_fxlms(system, 900.0, outputs=FOUR, limits=lim, secondary_path_error_deg=60.0)
     # independent: iterate the averaged projected algorithm itself to its fixed point
     H = np.asarray(system.frf([30.0], outputs=FOUR, inputs=["T", "engine_u"], method="direct").frdata)[:, :, 0]

@@ -101,7 +101,7 @@ def test_a_factory_given_on_the_command_line_is_the_users_choice(tmp_path, monke
     monkeypatch.chdir(tmp_path)
     text = MSD.replace('plant = "factory"', 'plant = "factory"\nfactory = "mine"')
     (tmp_path / "d.toml").write_text(text)
-    rc, _, err = run_cli(capsys, "design", "d.toml", "--plant-factory", "mine=activemount.sdof:_no_such")
-    assert rc == 2 and "cannot import activemount.sdof:_no_such" in err and err.count("\n") == 1
+    rc, _, err = run_cli(capsys, "design", "d.toml", "--plant-factory", "mine=activemount.active.sdof:_no_such")
+    assert rc == 2 and "cannot import activemount.active.sdof:_no_such" in err and err.count("\n") == 1
     rc, _, err = run_cli(capsys, "design", "d.toml", "--plant-factory", "not-a-spec")
     assert rc == 2 and "must be NAME=package.module:function" in err

@@ -1,6 +1,6 @@
 """Issue 15, class 6: output paths are checked before any work, and a failed command leaves nothing behind.
 
-One shared check (:mod:`activemount.cli.outputs`) runs before every command: a figure's format, the
+One shared check (:mod:`activemount.io.outputs`) runs before every command: a figure's format, the
 folder of every output file, an output folder for ``study``; ``--out ''`` is refused.  The study creates
 its folder only when it writes, and removes what it wrote if it fails.
 """
@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from activemount.cli.outputs import check_figure_file, check_output_dir, check_output_file, figure_formats
 from activemount.errors import ParameterError
+from activemount.io.outputs import check_figure_file, check_output_dir, check_output_file, figure_formats
 
 from helpers import REPO, bad_input, run_cli, tree
 

@@ -31,8 +31,8 @@ EFFORT_ONLY = SDOF.replace('z = ["F_T", "u:u"]', 'z = ["u:u"]').replace(
 
 
 def _sdof_plant(m=35.0):
+    from activemount.active.sdof import ActiveSDOF
     from activemount.mounts.active import get_active_preset
-    from activemount.sdof import ActiveSDOF
 
     return ActiveSDOF(m=m, mount=get_active_preset("active_mount_D")).plant(excitation="force")
 

@@ -43,6 +43,7 @@ LAYERS = {
     "activemount.mounts": 1,
     "activemount.system": 2,
     "activemount.sweep": 3,
+    "activemount.active": 3,
     "activemount.active_input": 3,
     "activemount.assessment": 3,
     "activemount.comparison": 3,
@@ -51,6 +52,7 @@ LAYERS = {
     "activemount.feedforward": 3,
     "activemount.engine": 3,
     "activemount.synthesis.examples": 3,
+    # deprecated shims of modules that moved to activemount.active (they import activemount.deprecation only)
     "activemount.synthesis.device": 3,
     "activemount.io": 4,
     # deprecated shims of modules that moved to io (they import activemount.deprecation only)

@@ -50,8 +50,8 @@ def _results():
     yield "load_sensing", sensed.sensing_error(f)
 
     # active control: sinusoidal optimum within the limits, the actuator check, engine orders, FxLMS
-    from activemount.engine import inline_four
-    from activemount.feedforward import harmonic_fxlms
+    from activemount.active.engine import inline_four
+    from activemount.active.feedforward import harmonic_fxlms
 
     active = am.load_system(REPO / "systems" / "powertrain_1active_3passive.toml")
     sin = am.optimal_sinusoidal_input(active, np.linspace(15, 50, 15), torque_nm=100.0)

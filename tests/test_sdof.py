@@ -149,7 +149,7 @@ def test_stroke_limit_from_the_actuator_and_command_dynamics():
 
 
 def test_device_limits_by_default_static_pressure_and_cavitation():
-    from activemount.active_input import P_VAPOUR_PA
+    from activemount.active import P_VAPOUR_PA
     from activemount.mounts import P_ATM
 
     sdof = SYSTEMS["hydraulic"]
@@ -157,7 +157,7 @@ def test_device_limits_by_default_static_pressure_and_cavitation():
     e = ACTIVE_MOUNT_D
     # the weight compresses the mount (the SDOF's sign): p_static = A_r x_s / (C_1 + C_2) > 0
     assert lim.static_pressure_pa == pytest.approx(e.A_r * sdof.static_deflection_m / (e.C_1 + e.C_2), rel=1e-12)
-    assert lim.static_pressure_pa > 0 and lim.min_pressure_pa == P_VAPOUR_PA
+    assert lim.static_pressure_pa > 0 and lim.min_pressure_limit_pa == P_VAPOUR_PA
     f = np.linspace(1.0, 50.0, 50)
     opt = sdof.optimal_sinusoidal_input(f, amplitude=100.0)
     # project_onto_discs accepts a point within its own feasibility tolerance, rtol 1e-9 of the radius.
@@ -173,8 +173,8 @@ def test_device_limits_by_default_static_pressure_and_cavitation():
 def test_one_result_class_and_deprecated_names():
     import warnings
 
-    import activemount.sdof as sdof_module
-    from activemount.active_input import SinusoidalInputResult
+    import activemount.active.sdof as sdof_module
+    from activemount.active import SinusoidalInputResult
     from activemount.errors import ActiveMountDeprecationWarning
 
     with pytest.warns(ActiveMountDeprecationWarning, match="SinusoidalOptimum"):

@@ -163,7 +163,7 @@ def test_engine_orders_follow_the_engine_and_the_plant(default_study):
     r = default_study.results
     e = r["engine_orders"]
     system = am.load_system(DEFAULT)
-    engine = am.engine.inline_four()
+    engine = am.active.inline_four()
     rpm = np.array(e["rpm"])
     assert rpm[0] == 600.0 and rpm[-1] == 6000.0 and e["objective"] == FOUR
     for o in e["orders"]:
@@ -195,12 +195,12 @@ def test_figures_draw_every_line_they_name_inside_their_axes(default_study):
     # legends name only lines drawn, no two lines share a style, and no axis hides a curve
     import matplotlib.pyplot as plt
 
-    from activemount.comparison import compare_active_control, compare_engine_orders
+    from activemount.active.comparison import compare_active_control, compare_engine_orders
 
     system = am.load_system(DEFAULT)
     designs = default_study.design_results
     active = compare_active_control(system, designs, objective=FOUR, band_hz=(15.0, 50.0), static_torque_nm=150.0)
-    orders = compare_engine_orders(system, am.engine.inline_four(), np.linspace(600, 6000, 28), designs,
+    orders = compare_engine_orders(system, am.active.inline_four(), np.linspace(600, 6000, 28), designs,
                                    objective=FOUR, static_torque_nm=150.0)
     for fig, names in ((active.plot(), [ln.name for ln in active.lines]),
                        (orders.plot(), list(orders.orders[0]["lines"]))):
@@ -276,7 +276,7 @@ def test_generic_designs_judge_every_transmitted_force_over_the_default_band(tmp
     r = run_study(tmp_path / "motor.toml", tmp_path / "s", quiet=True).results
     a = r["active_control"]
     assert r["designs"]["source"] == "generic"
-    assert a["objective"] == am.active_input.force_outputs(am.load_system(tmp_path / "motor.toml"))
+    assert a["objective"] == am.active.force_outputs(am.load_system(tmp_path / "motor.toml"))
     assert len(a["objective"]) == 12
     assert a["band_hz"] == [5.0, 50.0] and a["band_source"] == "default"
     assert [ln["kind"] for ln in a["lines"]].count("controller") == len(r["controllers"]) >= 1

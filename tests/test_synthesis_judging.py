@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from activemount import synthesis as syn
-from activemount.active_input import actuator_limits
+from activemount.active import actuator_limits
 from activemount.io.design import load_design, run_design
 from activemount.synthesis import lqg
 from activemount.synthesis.loop import close_loop
@@ -101,11 +101,12 @@ def test_shipped_designs_meet_the_actuator_limits_from_half_a_hertz_to_500(shipp
     res, ev = shipped[name]
     design = load_design(_design_path(name))
     lim = actuator_limits(design.system())[0]
-    assert lim.stroke_m == pytest.approx(STROKE_LIMIT_M)
+    assert lim.stroke_limit_m == pytest.approx(STROKE_LIMIT_M)
     _, cl = _loop_by_frequency_response(design.plant(), res.controller, F_WIDE, [lim.stroke_output,
                                                                                  lim.pressure_output])
     stroke, pressure = np.abs(cl[0]) * T0, np.abs(cl[1]) * T0
-    assert stroke.max() <= lim.stroke_m, f"{name}: {stroke.max() * 1e3:.3f} mm at {F_WIDE[stroke.argmax()]:.3g} Hz"
+    assert stroke.max() <= lim.stroke_limit_m, \
+        f"{name}: {stroke.max() * 1e3:.3f} mm at {F_WIDE[stroke.argmax()]:.3g} Hz"
     assert pressure.max() <= lim.pressure_amplitude_limit_pa, f"{name}: {pressure.max() / 1e3:.1f} kPa swing"
     # the evaluation says the same
     assert ev.violations == [] and ev.actuator_check.ok.all()

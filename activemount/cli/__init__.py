@@ -3,7 +3,7 @@
 Each command lives in its own module with ``add_parser(subparsers)`` that
 registers a sub-parser whose ``func(args)`` runs it.  Bad input of any kind
 becomes one line on stderr and exit status 2; output paths are checked before
-the command runs (:mod:`activemount.cli.outputs`).  The package's warnings are
+the command runs (:mod:`activemount.io.outputs`).  The package's warnings are
 one line each (``activemount: warning: ...``).  Ctrl-C ends a command with one
 line and exit status 130, SIGTERM with one line and 143; either way solver
 child processes are stopped first.
@@ -20,9 +20,13 @@ import threading
 import tomllib
 import warnings
 
+from ..deprecation import moved_getattr
 from ..errors import ActiveMountError, ActiveMountWarning
 
 __all__ = ["main", "fail", "COMMAND_MODULES", "EXIT_BAD_INPUT", "EXIT_INTERRUPTED", "EXIT_TERMINATED"]
+
+#: ``activemount.cli.outputs`` moved to :mod:`activemount.io.outputs` (resolved with a warning)
+__getattr__ = moved_getattr(__name__)
 
 #: Exit status of bad input (and of every error the package raises on purpose).
 EXIT_BAD_INPUT = 2
@@ -131,7 +135,7 @@ def main(argv=None):
     """
     parser = build_parser()
     args = parser.parse_args(argv)
-    from .outputs import check_outputs
+    from ..io.outputs import check_outputs
 
     try:
         with _command_context():

@@ -36,7 +36,7 @@ Format::
     points = 109                     # over the speed range (or rpm = [...])
 
     [limits]                         # optional: overrides of the device limits
-    stroke_m = 1.0e-3                # (peak_force_n, cavitation, min_pressure_pa)
+    stroke_limit_m = 1.0e-3          # (force_limit_n, cavitation, min_pressure_limit_pa)
 
 Every problem is a :class:`~activemount.errors.SystemFileError` naming the
 file, the key, the value and the rule.
@@ -49,6 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..deprecation import take_renamed
 from ..errors import SystemFileError
 from .elements import take_keys
 from .files import read_toml, resolve_relative
@@ -60,11 +61,14 @@ _TOP = ("system", "outputs", "orders", "static_torque_nm", "engine", "torque_nm"
         "name", "description")
 _FXLMS = ("step_size", "leakage", "secondary_path_error_deg", "sample_rate_hz", "block_length", "divergence_ratio",
           "on_divergence", "simulate")
-_LIMITS = ("stroke_m", "peak_force_n", "cavitation", "min_pressure_pa")
+_LIMITS = ("stroke_limit_m", "force_limit_n", "cavitation", "min_pressure_limit_pa")
+#: Former keys of the ``[limits]`` table (a limit is named ``*_limit_*``).
+_RENAMED_LIMIT_KEYS = dict(stroke_m="stroke_limit_m", peak_force_n="force_limit_n",
+                           min_pressure_pa="min_pressure_limit_pa")
 
 
 def _inline_four():
-    from ..engine import inline_four
+    from ..active.engine import inline_four
 
     return inline_four()
 
@@ -81,7 +85,7 @@ def _table(data, key, src):
 
 
 def _engine(data, src):
-    from ..engine import Engine, OrderTorque
+    from ..active.engine import Engine, OrderTorque
 
     if "engine" in data and "torque_nm" in data:
         raise SystemFileError(f"{src}: keys 'engine' and 'torque_nm' both given; give one excitation")
@@ -116,7 +120,7 @@ def _engine(data, src):
 
 
 def _speed(data, src):
-    from ..engine import SpeedProfile
+    from ..active.engine import SpeedProfile
 
     sp = _table(data, "speed", src)
     if not sp:
@@ -153,19 +157,19 @@ class ControlSpec:
     system: object
     """The :class:`~activemount.system.MountingSystem` it names."""
     engine: object
-    """The :class:`~activemount.engine.Engine` (orders and their torque against speed)."""
+    """The :class:`~activemount.active.engine.Engine` (orders and their torque against speed)."""
     profile: object
-    """The :class:`~activemount.engine.SpeedProfile` (steady speed or run-up)."""
+    """The :class:`~activemount.active.engine.SpeedProfile` (steady speed or run-up)."""
     outputs: list | None = None
     """Error signals (plant output names); ``None`` for the transmitted forces."""
     orders: list | None = None
     """Orders controlled; ``None`` for every order of the engine."""
     fxlms: dict = field(default_factory=dict)
-    """Keyword arguments of :func:`~activemount.feedforward.simulate_fxlms` (step size, leakage, ...)."""
+    """Keyword arguments of :func:`~activemount.active.feedforward.simulate_fxlms` (step size, leakage, ...)."""
     sweep_rpm: np.ndarray | None = None
     """Speeds (rpm) of the harmonic sweep; ``None`` for the profile's range."""
     limits: object = "device"
-    """Actuator limits: ``"device"``, ``None`` or a table (see :func:`~activemount.active_input.actuator_limits`)."""
+    """Actuator limits: ``"device"``, ``None`` or a table (see :func:`~activemount.active.limits.actuator_limits`)."""
     static_torque_nm: float = 0.0
     """Static torque for the static chamber pressure, N m."""
     simulate: bool = True
@@ -173,7 +177,7 @@ class ControlSpec:
 
     def run(self, simulate=None):
         """Run the sweep and (unless ``simulate`` is false) the filtered-x LMS simulation."""
-        from ..feedforward import run_engine_orders
+        from ..active.feedforward.orders import run_engine_orders
 
         return wrap_errors(str(self.path), "fxlms", run_engine_orders, self.system, self.engine, self.profile,
                            orders=self.orders, outputs=self.outputs, sweep_rpm=self.sweep_rpm, limits=self.limits,
@@ -238,13 +242,14 @@ def load_control_spec(path):
         if isinstance(p, bool) or not isinstance(p, int) or not 2 <= p <= 2000:
             raise SystemFileError(f"{src}: key 'sweep.points' = {p!r} must be a whole number from 2 to 2000")
         sweep_rpm = np.linspace(profile.rpm_min, profile.rpm_max, p)
-    lim = _table(data, "limits", src)
+    lim = take_renamed(_table(data, "limits", src), _RENAMED_LIMIT_KEYS, f"{src}: key 'limits'", "key",
+                       error=SystemFileError)
     take_keys(lim, f"{src}: key 'limits'", optional=_LIMITS)
     static = data.get("static_torque_nm", 0.0)
     if isinstance(static, bool) or not isinstance(static, (int, float)):
         raise SystemFileError(f"{src}: key 'static_torque_nm' = {static!r} must be a number (N m)")
     limits = dict(lim) if lim else "device"
-    from ..active_input import actuator_limits
+    from ..active.limits import actuator_limits
 
     wrap_errors(src, "limits", actuator_limits, system, limits)  # bad values and passive systems fail here
     spec = ControlSpec(path=path, system=system, engine=engine, profile=profile, outputs=outputs, orders=orders,

@@ -222,8 +222,8 @@ def _factory_source(options, system_path, where, factory=None):
 def _sdof_source(options, system_path, where):
     """The single-DOF active-mount system: ``[plant_options]`` m (kg), mount (active preset name,
     default "active_mount_D"), excitation ("force" | "base")."""
+    from ..active.sdof import ActiveSDOF
     from ..mounts.active import get_active_preset
-    from ..sdof import ActiveSDOF
 
     opts = dict(options)
     take_keys(opts, f"{where}: [plant_options]", required=("m",), optional=("mount", "excitation"))
@@ -435,12 +435,12 @@ class Design:
             raise SystemFileError(f"{self.path}: [signals]/[weights]/[noise]: {exc}") from None
 
     def device(self):
-        """The physical device (:class:`~activemount.synthesis.device.SystemDevice`: actuator limits, the
+        """The physical device (:class:`~activemount.active.SystemDevice`: actuator limits, the
         least-squares bound) of a system design with active mounts, else ``None``."""
         system = self.system()
         if system is None or not system.active_inputs:
             return None
-        from ..synthesis.device import SystemDevice
+        from ..active.device import SystemDevice
 
         return SystemDevice(system)
 
@@ -451,7 +451,7 @@ class Design:
         the plant to design for; default the design's own plant source, whose
         device (:meth:`device`) is then attached.  With another ``plant``,
         ``device`` is that plant's device (a
-        :class:`~activemount.synthesis.device.SystemDevice` or ``None``): the
+        :class:`~activemount.active.SystemDevice` or ``None``): the
         design file's own system is not the plant's.
 
         ``timeout_s`` bounds the whole design: every solver call (both routes

@@ -72,7 +72,7 @@ _PLANT_SIGNALS = [
     (r"body_([xyz])_dot", "m/s", "powertrain CG velocity {0}"),
     (r"body_r([xyz])_dot", "rad/s", "powertrain angular velocity about {0}"),
     (r"controller_(\d+)", None, "controller state {0}"),
-    # single-DOF systems (activemount.sdof) and the synthesis examples
+    # single-DOF systems (activemount.active.sdof) and the synthesis examples
     (r"F", "N", "force on the mass"),
     (r"F_d", "N", "disturbance force on the mass"),
     (r"F_a", "N", "actuator force on the mass"),

@@ -29,7 +29,7 @@ transfer from the command.  The stroke limit ``|x_A| <= stroke_limit_m`` and
 the peak force ``peak_force_n`` are properties of the actuator, used by the
 sinusoidal-input optimum, the least-squares bound and the feedforward
 controllers and checked wherever a stroke is reported
-(:func:`activemount.active_input.check_actuators`); a linear block cannot
+(:func:`activemount.active.limits.check_actuators`); a linear block cannot
 enforce them.
 
 The actuator force is the force on the actuator's moving part.  In the

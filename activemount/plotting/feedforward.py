@@ -17,7 +17,7 @@ def _db(cost):
 
 
 def plot_engine_orders(engine, ax=None):
-    """Torque amplitude (N m) of each order of an :class:`~activemount.engine.Engine` against speed (rpm).
+    """Torque amplitude (N m) of each order of an :class:`~activemount.active.engine.Engine` against speed (rpm).
 
     Parameters
     ----------
@@ -50,7 +50,7 @@ def plot_orders(sweep, ax=None, order=None):
 
     Parameters
     ----------
-    sweep : activemount.feedforward.OrderSweepResult
+    sweep : activemount.active.feedforward.OrderSweepResult
     ax : (Axes, Axes), optional
         Force and stroke axes.
     order : float, optional
@@ -80,7 +80,7 @@ def plot_orders(sweep, ax=None, order=None):
         ax_s.plot(r, sweep.bound_device[k].X_A[j] * 1e3, color="C1", ls=":", label=f"{name}: bound (device)")
         if sweep.feedback is not None:
             ax_s.plot(r, np.abs(sweep.feedback[k][1][j]) * 1e3, color="C2", ls="-.", label=f"{name}: feedback")
-        cap = h.check.limits[j].stroke_m
+        cap = h.check.limits[j].stroke_limit_m
         if cap is not None:
             ax_s.axhline(cap * 1e3, color="C3", lw=1.0, label=f"{name}: stroke limit")
     ax_s.set_yscale("log")
@@ -93,7 +93,7 @@ def plot_orders(sweep, ax=None, order=None):
 
 
 def plot_harmonic_fxlms(result, ax=None):
-    """Error cost against speed of a :class:`~activemount.feedforward.HarmonicFxLMSResult`, with the bound.
+    """Error cost against speed of a :class:`~activemount.active.feedforward.HarmonicFxLMSResult`, with the bound.
 
     Parameters
     ----------
@@ -118,7 +118,7 @@ def plot_fxlms(response, ax=None, signals=None):
     Parameters
     ----------
     response : control.TimeResponseData
-        From :func:`activemount.feedforward.simulate_fxlms`.
+        From :func:`activemount.active.feedforward.simulate_fxlms`.
     ax : (Axes, Axes, Axes), optional
     signals : list of str, optional
         Error signals to draw (default up to four).
@@ -155,9 +155,9 @@ def plot_fxlms(response, ax=None, signals=None):
     for lim in info.limits:
         if lim.stroke_output in labels:
             axes[2].plot(t, response.outputs[labels.index(lim.stroke_output)] * 1e3, lw=0.5, label=lim.stroke_output)
-        if lim.stroke_m is not None:
+        if lim.stroke_limit_m is not None:
             for s in (1, -1):
-                axes[2].axhline(s * lim.stroke_m * 1e3, color="C3", lw=1.0,
+                axes[2].axhline(s * lim.stroke_limit_m * 1e3, color="C3", lw=1.0,
                                 label=f"{lim.input}: stroke limit" if s > 0 else None)
     axes[2].set_ylabel("actuator x_A (mm)")
     axes[2].set_xlabel("time (s)")
@@ -177,7 +177,7 @@ def plot_fxlms_run_up(response, sweep=None, ax=None, cycles=8):
     Parameters
     ----------
     response : control.TimeResponseData
-        From :func:`activemount.feedforward.simulate_fxlms` (a run-up).
+        From :func:`activemount.active.feedforward.simulate_fxlms` (a run-up).
     sweep : OrderSweepResult, optional
         Passive, bound and harmonic FxLMS curves of the same order, drawn under the simulation.
     ax : (Axes, Axes), optional

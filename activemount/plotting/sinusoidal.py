@@ -20,7 +20,7 @@ def plot_sinusoidal_input(result, ax=None, title=None, label=None, xscale="linea
 
     Parameters
     ----------
-    result : activemount.active_input.SinusoidalInputResult
+    result : activemount.active.sinusoidal.SinusoidalInputResult
         Of the 6-DOF system or the single-DOF system.
     ax : (Axes, Axes, Axes), optional
     title, label : str, optional
@@ -70,9 +70,9 @@ def plot_sinusoidal_input(result, ax=None, title=None, label=None, xscale="linea
             kinds = sorted({k for a in result.active_limit[j] if a for k in a.split("+")})
             ax_x.plot(f[lim], result.X_A[j, lim] * 1e3, "o", ms=3, color="C3",
                       label=f"{name}: {', '.join(kinds)} limit binds")
-        cap = None if result.limits is None else result.limits[j].stroke_m
+        cap = None if result.limits is None else result.limits[j].stroke_limit_m
         if cap is None and result.check is not None:
-            cap = result.check.limits[j].stroke_m
+            cap = result.check.limits[j].stroke_limit_m
         if cap is not None:
             ax_x.axhline(cap * 1e3, color=line.get_color(), ls=":", lw=1.0, label=f"{name}: stroke limit")
         ax_p.plot(f, np.degrees(result.phi_A[j]), color=line.get_color(), label=name)
@@ -97,7 +97,7 @@ def plot_actuator_check(check, ax=None, title=None):
 
     Parameters
     ----------
-    check : activemount.active_input.ActuatorCheck
+    check : activemount.active.limits.ActuatorCheck
     ax : (Axes, Axes, Axes), optional
     title : str, optional
 
@@ -111,14 +111,14 @@ def plot_actuator_check(check, ax=None, title=None):
     for j, lim in enumerate(check.limits):
         line = axes[0].plot(f, check.stroke_m[j] * 1e3, label=lim.input)[0]
         c = line.get_color()
-        if lim.stroke_m is not None:
-            axes[0].axhline(lim.stroke_m * 1e3, color=c, ls=":", label=f"{lim.input}: stroke limit")
+        if lim.stroke_limit_m is not None:
+            axes[0].axhline(lim.stroke_limit_m * 1e3, color=c, ls=":", label=f"{lim.input}: stroke limit")
         if lim.static_pressure_pa is not None:
             axes[1].plot(f, pmin[j] / 1e3, color=c, label=f"{lim.input}: {lim.pressure_name}")
         axes[2].plot(f, check.force_n[j], color=c, label=lim.input)
-        if lim.peak_force_n is not None:
-            axes[2].axhline(lim.peak_force_n, color=c, ls=":", label=f"{lim.input}: peak force")
-    pv = [lim.min_pressure_pa for lim in check.limits if lim.min_pressure_pa is not None]
+        if lim.force_limit_n is not None:
+            axes[2].axhline(lim.force_limit_n, color=c, ls=":", label=f"{lim.input}: peak force")
+    pv = [lim.min_pressure_limit_pa for lim in check.limits if lim.min_pressure_limit_pa is not None]
     if pv:
         axes[1].axhline(min(pv) / 1e3, color="C3", ls="--", label="vapour pressure (cavitation below)")
     axes[0].set_ylabel("stroke |x_A| (mm)")

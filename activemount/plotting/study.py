@@ -137,7 +137,7 @@ def plot_stroke(f_hz, sinusoidal, designs, evaluations, ax=None, labels=None):
     if sin is not None:
         for j, u in enumerate(sin.inputs):
             ax.plot(fb, sin.X_A[j] * 1e3, "C3--", label=f"{u}: sinusoidal optimum")
-            cap = sin.limits[j].stroke_m if sin.limits else None
+            cap = sin.limits[j].stroke_limit_m if sin.limits else None
             if cap is not None:
                 ax.axhline(cap * 1e3, color="C3", ls=":", lw=1.0, label=f"{u}: stroke limit")
     for k, (d, ev) in enumerate(zip(designs, evaluations)):
@@ -184,7 +184,7 @@ def plot_active_comparison(comparison, ax=None):
 
     Parameters
     ----------
-    comparison : activemount.comparison.ActiveControlComparison
+    comparison : activemount.active.comparison.ActiveControlComparison
     ax : sequence of three Axes, optional
 
     Returns
@@ -241,7 +241,7 @@ def plot_engine_order_comparison(comparison, ax=None):
 
     Parameters
     ----------
-    comparison : activemount.comparison.EngineOrderComparison
+    comparison : activemount.active.comparison.EngineOrderComparison
     ax : ndarray of Axes (n_orders + 1, 2), optional
 
     Returns

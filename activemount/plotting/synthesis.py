@@ -79,8 +79,8 @@ def plot_evaluation(ev, outputs=None, inputs=None, title=None, ax=None):
     if chk is not None:
         for j, lim in enumerate(chk.limits):
             ax_u.semilogx(chk.f_hz, chk.stroke_m[j] * 1e3, color=colors[j % 10], label=f"{lim.input}: stroke |x_A|")
-            if lim.stroke_m is not None:
-                ax_u.axhline(lim.stroke_m * 1e3, color=colors[j % 10], ls=":", label=f"{lim.input}: stroke limit")
+            if lim.stroke_limit_m is not None:
+                ax_u.axhline(lim.stroke_limit_m * 1e3, color=colors[j % 10], ls=":", label=f"{lim.input}: stroke limit")
         ax_u.set_ylabel("stroke (mm)", fontsize="small")
         if ev.violations:
             ax_u.set_title("; ".join(ev.violations)[:160], fontsize="x-small", color="C3")

@@ -18,7 +18,6 @@ from .._lazy import lazy_exports
 from ..deprecation import moved_names
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, {
-    ".device": ["SystemDevice"],
     ".evaluation": ["evaluate_design"],
     ".loop": ["close_loop", "controller_signals"],
     ".linear_quadratic": ["lqg"],

@@ -13,7 +13,7 @@ sensor noise is no part of the physical plant) and reports, in named steps:
 3. the worst amplification over a wide band (0.5-500 Hz by default): the
    largest per-frequency ratio ``sum |F_cl|^2 / sum |F_ol|^2`` (dB; positive =
    more force than passive), refined around its peak;
-4. with the physical device (:class:`~activemount.synthesis.device.SystemDevice`):
+4. with the physical device (:class:`~activemount.active.SystemDevice`):
    the actuator displacement ``<mount>_x_A`` and fluid pressure ``<mount>_p_1``
    over the wide band checked against the stroke, cavitation and force limits
    (violations in words), per ``torque_nm`` of torque;
@@ -127,7 +127,7 @@ class ClosedLoopEvaluation(Result):
     bounds: dict = field(default_factory=dict)
     """Per band (with a device and the torque as the only input): the least-squares bound (dB) at the
     design's own peak stroke (``own_stroke_db``, cap ``own_stroke_m``), at the stroke limit (``limit_db``,
-    ``limit_stroke_m``) and unconstrained (``unconstrained_db``), and the gaps ``gap_own_db``,
+    ``stroke_limit_m``) and unconstrained (``unconstrained_db``), and the gaps ``gap_own_db``,
     ``gap_limit_db`` (bound minus band reduction)."""
     actuator_check: object = None
     """:class:`~activemount.ActuatorCheck` of the closed loop over the wide band (``None`` without a device)."""
@@ -165,8 +165,8 @@ class ClosedLoopEvaluation(Result):
                 k = int(np.argmax(chk.stroke_m[j]))
                 kf = int(np.argmax(chk.force_n[j]))
                 entry = dict(peak_stroke_m=float(chk.stroke_m[j, k]), peak_stroke_hz=float(chk.f_hz[k]),
-                             stroke_limit_m=lim.stroke_m, peak_force_n=float(chk.force_n[j, kf]),
-                             force_limit_n=lim.peak_force_n, ok=bool(np.all(chk.stroke_ok[j] & chk.pressure_ok[j]
+                             stroke_limit_m=lim.stroke_limit_m, peak_force_n=float(chk.force_n[j, kf]),
+                             force_limit_n=lim.force_limit_n, ok=bool(np.all(chk.stroke_ok[j] & chk.pressure_ok[j]
                                                                              & chk.force_ok[j])))
                 if lim.pressure_output:
                     kp = int(np.nanargmin(chk.cavitation_margin_pa[j]))
@@ -210,7 +210,7 @@ class ClosedLoopEvaluation(Result):
                              f"{1e3 * max(own.values()):.3g} mm (gap {bd['gap_own_db']:.2f} dB)")
                 if bd.get("limit_db") is not None:
                     lines.append(f"    least-squares bound {bd['limit_db']:.2f} dB at the "
-                                 f"{1e3 * max(bd['limit_stroke_m'].values()):.3g} mm stroke limit "
+                                 f"{1e3 * max(bd['stroke_limit_m'].values()):.3g} mm stroke limit "
                                  f"(gap {bd['gap_limit_db']:.2f} dB); unconstrained {bd['unconstrained_db']:.2f} dB")
             for o in self.outputs:
                 if o in self.reduction_db and b in self.reduction_db[o]:
@@ -384,7 +384,7 @@ def _bounds(device, bands, objective, torque_nm, own, limit, total):
         d = dict(own_stroke_m=dict(own), own_stroke_db=device.bound(f, objective, torque_nm, own).reduction_db_band,
                  unconstrained_db=device.bound(f, objective, torque_nm, None).reduction_db_band)
         caps = {u: s for u, s in limit.items() if s is not None}
-        d["limit_stroke_m"] = caps
+        d["stroke_limit_m"] = caps
         d["limit_db"] = device.bound(f, objective, torque_nm, caps).reduction_db_band if caps else None
         d["gap_own_db"] = d["own_stroke_db"] - total[b]
         d["gap_limit_db"] = None if d["limit_db"] is None else d["limit_db"] - total[b]

@@ -264,7 +264,7 @@ class DesignResult(Result):
     name: str = ""
     """Name of the design (the design file's ``name``)."""
     device: object = None
-    """The physical device behind the plant (:class:`~activemount.synthesis.device.SystemDevice`: actuator
+    """The physical device behind the plant (:class:`~activemount.active.SystemDevice`: actuator
     limits and the least-squares bound), attached by ``run_design`` for a system file's plant; ``None``
     otherwise (then :meth:`evaluate` judges no limit)."""
 
