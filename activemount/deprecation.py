@@ -29,8 +29,8 @@ __all__ = ["warn_renamed", "take_renamed", "renamed_keywords", "renamed_fields",
            "moved_module"]
 
 #: Public names that moved, old dotted name -> new dotted name (the module that defines the name, or the
-#: package that re-exports it).  The io layer (0.1.0) moved every file format into :mod:`activemount.io`;
-#: the Table 1(a) reproduction moved to :mod:`activemount.reproductions`.  Names are unchanged.
+#: package that re-exports it): every file format lives in :mod:`activemount.io`, the Table 1(a)
+#: reproduction in :mod:`activemount.reproductions`.  Names are unchanged.
 MOVED_NAMES = {
     # modules that no longer exist (shims: see MOVED_MODULES)
     "activemount.files.load_element": "activemount.io.load_element",

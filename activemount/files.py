@@ -1,5 +1,5 @@
 """Deprecated location: the TOML reader moved to :mod:`activemount.io.files`, ``load_element`` to
-:mod:`activemount.io.elements` (moved in 0.1.0).
+:mod:`activemount.io.elements`.
 
 ``from activemount.files import NAME`` still works and warns with the new place
 (:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports

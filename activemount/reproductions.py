@@ -46,7 +46,7 @@ __all__ = [
 TABLE1_RISE_TIME_S = 0.01
 
 
-# seed_from_mm, seed_to_mm: former names of the fields (issue 12), still accepted with a warning
+# seed_from_mm, seed_to_mm: deprecated names of the fields, still accepted with a warning
 @renamed_fields(seed_from_mm="review_from_mm", seed_to_mm="review_to_mm")
 @dataclass(frozen=True)
 class Table1Case:
@@ -125,7 +125,7 @@ class Table1Comparison(Result):
 
     def as_dicts(self):
         """Rows as plain dicts (for JSON or pandas); ``review_*`` are the paper's values."""
-        # seed_overshoot, seed_decay: former keys (issue 12), still readable with a warning
+        # seed_overshoot, seed_decay: deprecated keys, still readable with a warning
         return [RenamedKeyDict(dict(case=r.case.label, review_overshoot=r.case.C1e_overshoot,
                                     model_overshoot=r.overshoot, review_decay=r.case.C1e_decay, model_decay=r.decay),
                                {"seed_overshoot": "review_overshoot", "seed_decay": "review_decay"},

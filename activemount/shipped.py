@@ -1,4 +1,4 @@
-"""Deprecated location: moved to :mod:`activemount.io.shipped` (moved in 0.1.0).
+"""Deprecated location: moved to :mod:`activemount.io.shipped`.
 
 ``from activemount.shipped import NAME`` still works and warns with the new place
 (:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports

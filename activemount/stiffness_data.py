@@ -1,5 +1,5 @@
 """Deprecated location: :class:`~activemount.mounts.StiffnessData` moved to
-:mod:`activemount.mounts.stiffness_data`, the CSV reader and writer to :mod:`activemount.io.stiffness` (moved in 0.1.0).
+:mod:`activemount.mounts.stiffness_data`, the CSV reader and writer to :mod:`activemount.io.stiffness`.
 
 ``from activemount.stiffness_data import NAME`` still works and warns with the new place
 (:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports

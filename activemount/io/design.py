@@ -235,8 +235,8 @@ def _register_examples():
     from ..synthesis import examples
 
     for fn in (examples.mass_spring_damper, examples.two_mount_bar, examples.hydraulic_mass):
-        # Registered under the short name and, for design files written before the registry, the
-        # qualified name they used; nothing else can be reached from a file.
+        # Registered under the short name and under the qualified name (still accepted in design
+        # files); nothing else can be reached from a file.
         register_plant_factory(fn.__name__, fn)
         register_plant_factory(f"activemount.synthesis.examples:{fn.__name__}", fn)
 

@@ -298,7 +298,7 @@ def _active_factory(cls):
     fields = _field_names(cls)
 
     def factory(params, where, base_dir):
-        # former field names (c_r, A_T, ...) are still read, with a DeprecationWarning naming the new key
+        # deprecated field names (c_r, A_T, ...) are still read, with a DeprecationWarning naming the new key
         params = take_renamed(dict(params), cls._renamed_fields, where, what="key", error=SystemFileError)
         if "actuator" in params:
             params["actuator"] = _actuator_from_spec(params["actuator"], f"{where}.actuator")

@@ -30,7 +30,7 @@ _getattr, __dir__, __all__ = lazy_exports(__name__, {
 
 
 def __getattr__(name):
-    # ACTIVE_PRESETS was the active part of the one preset table (deprecated, see presets.PRESETS).
+    # ACTIVE_PRESETS (deprecated): the active presets of the one preset table (presets.PRESETS).
     if name == "ACTIVE_PRESETS":
         from .active import ActiveElement
         from .presets import _deprecated_table

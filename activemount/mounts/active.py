@@ -1,116 +1,26 @@
 """Active mounts: hydraulic-based and piezoelectric (Figs. 8 and 9 of the review of hydraulic mounts).
 
-The review is "Motion and vibration control using passive and active
-hydraulic mounts" (``docs/references.md``).  Parameter names are those of
-:class:`~activemount.mounts.HydraulicMount` wherever the quantity is the same
-(``k_r, b_r`` rubber stiffness and viscous damping, ``A_r`` effective piston
-area); the former names ``c_r, A_T`` (and ``c_s, c_L`` of the piezoelectric
-mount) are still accepted, with a :class:`DeprecationWarning`.
-
 Both mounts transmit to the rigid base the cross-point force (the review's section 4)::
 
     F_T(s) = K_TP(s) X(s) + K_TA(s) X_A(s)
 
-with ``X`` the deflection of the mount (positive in compression, as for every
-element) and ``X_A`` the actuator displacement.  ``K_TP`` is the dynamic
-stiffness with the actuator held (``x_A = 0``), so passive analyses see an
-active mount as the passive element ``K_TP``.  The static load is carried by
-the rubber: with ``x_A = 0`` the actuator only adds fluid stiffness, and
-``x_A`` is a dynamic (zero-mean) signal.
-
-Actuator
---------
-The command ``u`` (m) is what a controller sets; the actuator displacement
-``x_A`` (m) follows it through an optional :class:`Actuator` model with unit DC
-gain: ideal (``x_A = u``), first order ``x_A / u = 1 / (1 + s / omega_a)`` or
-second order ``x_A / u = omega_a^2 / (s^2 + 2 zeta omega_a s + omega_a^2)``.
-``K_TA`` is always the transfer from ``x_A``; ``K_TU = K_TA * x_A/u`` is the
-transfer from the command.  The stroke limit ``|x_A| <= stroke_limit_m`` and
-the peak force ``peak_force_n`` are properties of the actuator, used by the
-sinusoidal-input optimum, the least-squares bound and the feedforward
-controllers and checked wherever a stroke is reported
-(:func:`activemount.active_input.check_actuators`); a linear block cannot
-enforce them.
-
-The actuator force is the force on the actuator's moving part.  In the
-hydraulic-based mount the actuator piston is massless and sees only the
-upper-chamber pressure, ``F_A = A_A p_1``; in the piezoelectric mount it is the
-stack force ``F_A = k_e (x_A - y_s)``.  Both are linear in the two monitored
+with ``X`` the deflection of the mount (positive in compression, as for every element) and ``X_A``
+the actuator displacement.  ``K_TP`` is the dynamic stiffness with the actuator held (``x_A = 0``), so
+passive analyses see an active mount as the passive element ``K_TP``; the static load is carried by
+the rubber and ``x_A`` is a dynamic (zero-mean) signal.  The command ``u`` (m) reaches ``x_A``
+through an optional :class:`Actuator` model of unit DC gain (ideal, first or second order), which also
+carries the stroke limit ``stroke_limit_m`` and the peak force ``peak_force_n``: a linear block cannot
+enforce them, so they are checked wherever a stroke is reported
+(:func:`activemount.active_input.check_actuators`).  The actuator force is linear in the two monitored
 signals, ``F_A = c_x x_A + c_p p`` (:meth:`ActiveElement.actuator_force_coefficients`).
 
-Hydraulic-based active mount (Fig. 8)
--------------------------------------
-The hydraulic mount (rubber Voigt ``k_r, b_r``, equivalent piston area
-``A_r``, chambers ``C_1, C_2``, inertia track ``I_i, R_i``; decoupler fixed) with
-an actuator piston of area ``A_A`` in the upper chamber; ``x_A > 0`` pushes fluid
-into the upper chamber::
-
-    C_1 dp_1/dt = A_r dx/dt + A_A dx_A/dt - q_i
-    C_2 dp_2/dt = q_i
-    I_i dq_i/dt + R_i q_i = p_1 - p_2
-    F_T = k_r x + b_r dx/dt + A_r p_1
-
-The actuator stator sits on the base, so the fluid force it reacts
-(``A_A p_1``) and the pressure on the chamber walls add up, through the
-massless fluid, to ``A_r p_1`` on the base.  The fluid sees only the volume
-``A_r x + A_A x_A``; with ``G(s) = (1 + C_2 s Z) / (C_1 + C_2 + C_1 C_2 s Z)``,
-``Z = I_i s + R_i``::
-
-    K_TP(s) = k_r + b_r s + A_r^2 G(s)           (the passive mount)
-    K_TA(s) = A_r A_A G(s) = (A_A / A_r) (K_TP(s) - k_r - b_r s)
-
-``K_TA`` is biproper (``K_TA(inf) = A_r A_A / C_1``, the track blocked), so the
-block needs ``x_A`` but not its rate: its first state is
-``p_1* = p_1 - A_A x_A / C_1``, the chamber pressure less its instantaneous
-compression by the actuator piston, and ``p_2`` is eliminated by volume
-conservation ``C_1 p_1 + C_2 p_2 = A_r x + A_A x_A``.  With ``A_A = 0`` the
-matrices are exactly those of :class:`~activemount.mounts.HydraulicMount`.
-
-Piezoelectric active mount (Fig. 9)
------------------------------------
-A piezo stack (stiffness ``k_p``) in series with its holder (``k_h``) pushes the
-small piston (area ``A_s``, displacement ``y_s`` positive into the fluid; its
-rubber ``k_s, b_s`` to the housing) into a fluid cylinder of compliance ``C``
-(pressure ``p``); the fluid acts on the large piston (area ``A_L``) fixed to the
-top, whose rubber ``k_L, b_L`` and the main cushion rubber ``k_r, b_r`` connect
-the top to the housing in parallel.  The command is the stack's free stroke
-``x_A`` (the extension of the unloaded stack, m); pistons and fluid are
-massless (a quasi-static lever, valid well below the kHz stack and piston
-resonances)::
-
-    C p = A_L x + A_s y_s                                    (volume)
-    k_e (x_A - y_s) = k_s y_s + b_s dy_s/dt + A_s p          (small piston)
-    F_T = (k_r + k_L) x + (b_r + b_L) dx/dt + A_L p          (top)
-
-with ``k_e = k_p k_h / (k_p + k_h)``.  With ``k_fL = A_L^2 / C``,
-``k_fs = A_s^2 / C``, ``k_sL = A_s A_L / C`` and ``a(s) = k_e + k_s + b_s s``::
-
-    K_TP(s) = k_r + k_L + (b_r + b_L) s + k_fL a / (a + k_fs)
-    K_TA(s) = k_sL k_e / (a + k_fs)
-
-Rigid fluid and holder (``C -> 0``, ``k_h -> inf``) with soft rubbers: the
-unloaded top moves ``X / X_A = -K_TA / K_TP -> -A_s / A_L``, the displacement
-lever of ``docs/theory.md`` (the stack pushes the top away from the base).  One state,
-``y_s``, when ``b_s > 0``; a static block when ``b_s = 0``.
-
-Note on the lever.  With the stack on the *small* piston
-(:data:`PIEZO_MOUNT_FORCE_LEVER`) the fluid is a force lever (``A_L / A_s``)
-and a displacement reducer (``A_s / A_L``): the stack stiffness appears at the
-top multiplied by ``(A_L / A_s)^2``, and for the mount to stay soft the fluid
-must be compliant, which bounds the actuation, ``K_TA(0) < (A_s / A_L)
-K_TP(0)`` whatever the other values.  The displacement-magnifying layout
-(:data:`PIEZO_MOUNT`, the default) puts the stack on the *large* piston
-(``A_s > A_L`` in this model): the top moves ``A_s / A_L`` times the stack
-stroke, which is what a stack of 0.05-0.1 mm stroke needs.
-
-Static load.  With ``x_A = 0`` the top's static load divides between the
-rubbers (``k_r + k_L``) and the fluid path; the fluid path's share is carried
-by the stack, amplified by the lever: the stack carries the fraction
-:attr:`PiezoActiveMount.stack_static_load_share` of the static load,
-``k_e k_sL / ((k_e + k_s + k_fs) K_TP(0))``.  For a rigid lever the product of
-that share and the stroke ratio ``|x_A / x|`` needed to cancel a deflection is
-one: a mount whose stack cancels 0.1 mm with 0.03 mm of stroke carries 3.3
-times the static load on the stack, so the stack must be preloaded for it.
+:class:`HydraulicActiveMount` is :class:`~activemount.mounts.HydraulicMount` (the same parameter names,
+``k_r, b_r, A_r``, ...) with an actuator piston of area ``A_A`` in the upper chamber;
+:class:`PiezoActiveMount` is a piezo stack driving a fluid lever, in the displacement-magnifying layout
+(:data:`PIEZO_MOUNT`) or as a force lever (:data:`PIEZO_MOUNT_FORCE_LEVER`).  Deprecated field names
+(``c_r, A_T``, and ``c_s, c_L`` of the piezoelectric mount) are accepted with a
+:class:`DeprecationWarning`.  The equations, the realizations, the lever and the static load path:
+``docs/theory.md#active-mounts`` (section 8); the review is ``[Review]`` of ``docs/references.md``.
 """
 
 from __future__ import annotations
@@ -264,7 +174,7 @@ class ActiveElement(Element):
     _renamed_fields: ClassVar[dict] = {}
 
     def replace(self, **changes):
-        """Copy with some parameters changed (validated again); former field names are accepted, deprecated."""
+        """Copy with some parameters changed (validated again); deprecated field names are accepted, with a warning."""
         changes = take_renamed(changes, self._renamed_fields, f"{type(self).__name__}.replace")
         return checked_replace(self, changes)
 
@@ -387,7 +297,7 @@ class ActiveElement(Element):
 @renamed_fields(c_r="b_r", A_T="A_r")
 @dataclass(frozen=True)
 class HydraulicActiveMount(ActiveElement):
-    """Hydraulic-based active mount (Fig. 8 of the review): equations in the module docstring.
+    """Hydraulic-based active mount (Fig. 8 of the review): equations in ``docs/theory.md#active-mounts`` (section 8.2).
 
     Examples
     --------
@@ -401,9 +311,9 @@ class HydraulicActiveMount(ActiveElement):
     k_r: float
     """Rubber stiffness in N/m (> 0)."""
     b_r: float
-    """Rubber viscous damping in N s/m (>= 0); formerly ``c_r``."""
+    """Rubber viscous damping in N s/m (>= 0); deprecated alias ``c_r``."""
     A_r: float
-    """Effective piston area of the rubber in m^2 (> 0), as :attr:`HydraulicMount.A_r`; formerly ``A_T``."""
+    """Effective piston area of the rubber in m^2 (> 0), as :attr:`HydraulicMount.A_r`; deprecated alias ``A_T``."""
     A_A: float
     """Actuator piston area in m^2 (>= 0; 0 gives the passive mount)."""
     C_1: float
@@ -486,7 +396,7 @@ class HydraulicActiveMount(ActiveElement):
         k_r, b_r, Ar, AA, C1, C2, Ii, Ri = (self.k_r, self.b_r, self.A_r, self.A_A, self.C_1, self.C_2,
                                             self.I_i, self.R_i)
         g = 1 + C1 / C2
-        # States (p_1*, q_i), inputs (x, x_dot, x_A); see the module docstring.
+        # States (p_1*, q_i), inputs (x, x_dot, x_A); docs/theory.md section 8.2.
         Am = np.array([[0.0, -1 / C1], [g / Ii, -Ri / Ii]])
         Bm = np.array([[0.0, Ar / C1, 0.0], [-Ar / (C2 * Ii), 0.0, AA / (C1 * Ii)]])
         Cm = np.array([
@@ -550,7 +460,7 @@ only where the track is blocked.
 @renamed_fields(c_s="b_s", c_L="b_L", c_r="b_r")
 @dataclass(frozen=True)
 class PiezoActiveMount(ActiveElement):
-    """Piezoelectric active mount (Fig. 9 of the review): equations in the module docstring.
+    """Piezoelectric active mount (Fig. 9 of the review): equations in ``docs/theory.md#active-mounts`` (section 8.3).
 
     Examples
     --------
@@ -568,7 +478,7 @@ class PiezoActiveMount(ActiveElement):
     k_s: float
     """Small-piston rubber stiffness in N/m (>= 0)."""
     b_s: float
-    """Small-piston rubber viscous damping in N s/m (>= 0; 0 gives a static block); formerly ``c_s``."""
+    """Small-piston rubber viscous damping in N s/m (>= 0; 0 gives a static block); deprecated alias ``c_s``."""
     C: float
     """Compliance of the fluid cylinder in m^5/N (> 0)."""
     A_L: float
@@ -576,11 +486,11 @@ class PiezoActiveMount(ActiveElement):
     k_L: float
     """Large-piston rubber stiffness in N/m (>= 0)."""
     b_L: float
-    """Large-piston rubber viscous damping in N s/m (>= 0); formerly ``c_L``."""
+    """Large-piston rubber viscous damping in N s/m (>= 0); deprecated alias ``c_L``."""
     k_r: float
     """Main (cushion) rubber stiffness in N/m (>= 0)."""
     b_r: float
-    """Main (cushion) rubber viscous damping in N s/m (>= 0); formerly ``c_r``."""
+    """Main (cushion) rubber viscous damping in N s/m (>= 0); deprecated alias ``c_r``."""
     actuator: Actuator | None = None
     """Dynamics from the command to the stack's free stroke; ``None`` for ideal, unlimited."""
 
@@ -700,7 +610,7 @@ PIEZO_MOUNT_FORCE_LEVER = PiezoActiveMount(
 )
 """Piezoelectric active mount with the stack on the SMALL piston (a force lever), REPRESENTATIVE values.
 
-The former ``PIEZO_MOUNT``, kept under its own name.  A multilayer stack of
+A multilayer stack of
 ``k_p = 100 N/um`` in a holder five times stiffer (``k_h = 500 N/um``); pistons of
 20 mm and 62 mm diameter (``A_s = 3e-4``, ``A_L = 3e-3 m^2``, lever ratio 1/10);
 small-piston seal ``k_s = 1e5 N/m``, ``b_s = 2e3 N s/m``; large-piston rubber
@@ -769,7 +679,7 @@ def get_active_preset(name, cls=None, where=None):
 
 
 def __getattr__(name):
-    # ACTIVE_PRESETS was the active part of the one preset table.
+    # ACTIVE_PRESETS (deprecated): the active presets of the one preset table (presets.PRESETS).
     if name == "ACTIVE_PRESETS":
         from .presets import _deprecated_table
 

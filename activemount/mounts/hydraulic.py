@@ -525,7 +525,7 @@ def get_preset(name, where=None):
 
 
 def __getattr__(name):
-    # PRESETS of this module was the hydraulic part of the one preset table.
+    # PRESETS (deprecated): the hydraulic presets of the one preset table (presets.PRESETS).
     if name == "PRESETS":
         from .presets import _deprecated_table
 

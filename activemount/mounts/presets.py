@@ -155,6 +155,6 @@ def nonlinear_counterpart(name, where=None):
 
 
 def _deprecated_table(module, old, kind):
-    """The presets of one kind, for the former per-module tables (``hydraulic.PRESETS``, ``ACTIVE_PRESETS``)."""
+    """The presets of one kind, for the deprecated per-module tables (``hydraulic.PRESETS``, ``ACTIVE_PRESETS``)."""
     warn_renamed(old, "activemount.mounts.presets.PRESETS", module, "name", stacklevel=4)
     return {n: PRESETS[n] for n in preset_names(kind)}

@@ -13,51 +13,17 @@ left half plane (real, or in conjugate pairs with conjugate residues), so
 that the element has a minimal state-space block ``[x, x_dot] -> F_T`` like
 every other element (``docs/theory.md#rational-fit``).
 
-Method
-------
-Vector fitting (Gustavsen and Semlyen 1999): from starting poles spread over
-the band, the linear problem ``sigma(s) K(s) ~ p(s)`` with ``sigma = 1 +
-sum c~_i / (s - a_i)`` is solved in least squares and the zeros of
-``sigma`` become the next poles (pole relocation); unstable poles are
-reflected into the left half plane.  The residues, ``k_inf`` and ``c`` then
-follow from a linear least-squares fit with the poles fixed.  The residual is
-the relative complex error ``(K_fit - K) / |K|``, which weighs 1 % of ``|K|``
-and 0.01 rad of loss angle alike.
+The fit is vector fitting with pole relocation (Gustavsen and Semlyen 1999), then
+refines the poles on the true relative residual ``(K_fit - K) / |K|`` by variable projection (Golub
+and Pereyra 1973), because vector fitting's fixed point is biased with noisy data.  Without ``order``
+the order is the smallest that meets ``tol`` or, with noisy data, the smallest within 5 % of the least
+two-fold cross-validation error (the data's noise floor); the choice is reported (:class:`RationalFit`).
 
-With noisy data the fixed point of vector fitting is biased (it minimises
-``|sigma K - p|``, not ``|K - p/sigma|``), so the poles are then refined on
-the true weighted residual by :func:`scipy.optimize.least_squares` with the
-linear parameters eliminated (variable projection, Golub and Pereyra); two
-starts are tried, Gustavsen and Semlyen's lightly damped pairs and real
-poles spread over the band (the relaxation spectrum of a rubber).
-
-Order: without ``order`` the orders 1, 2, ... are fitted until one meets
-the tolerance ``tol`` (noise-free or smooth data).  Otherwise each order is
-judged by two-fold cross-validation (fitted on the even points, its error
-at the odd ones, and the other way round), which rises once the poles fit
-the noise; orders are tried until three above the best did not improve it
-(or ``max_order``), and the smallest within 5 % of the least
-cross-validation error (the data's noise floor) is kept.  The choice, the
-tolerance and the noise floor are reported (:class:`RationalFit`).
-
-Passivity
----------
-A passive mount dissipates energy at every frequency: ``Im K(j omega) >= 0``
-for all ``omega >= 0`` (and ``K(0) >= 0``).  Since ``Im K(j omega) = omega
-Re Z(j omega)`` with the impedance ``Z(s) = K(s) / s = K(0)/s + G(s)``,
-``G(s) = c + sum (r_i / p_i) / (s - p_i)``, the condition is that ``G`` be
-positive real.  It is checked two ways: analytically, from the purely
-imaginary zeros of ``G(s) + G(-s)`` (the frequencies where ``Im K`` changes
-sign, from the generalized eigenvalues of its Rosenbrock pencil), with the
-sign of ``Re G`` tested between them; and on a dense logarithmic grid.  A
-fit that violates it is made passive by perturbing its residues, ``k_inf``
-and ``c`` with the poles fixed (passivity enforcement as in vector-fitting
-practice): the least-squares problem is solved again under the linear
-constraints ``Re G(j omega_m) >= 0`` on a grid from far below to far above
-the data (and at the violation bands the analytic test finds, repeated
-until it finds none), ``c >= 0`` and ``K(0) >= 0``, by the
-least-distance/non-negative least-squares route of Lawson and Hanson.  The
-error the enforcement adds is reported.
+A passive mount has ``Im K(j omega) >= 0`` for all ``omega >= 0`` (and ``K(0) >= 0``).  Passivity is
+checked analytically (the frequencies where ``Im K`` changes sign) and on a dense grid; a fit that
+violates it is made passive by perturbing its residues, ``k_inf`` and ``c`` with the poles fixed
+(least squares under linear constraints, Lawson and Hanson 1974), and the error this adds is reported.
+The derivation: ``docs/theory.md#rational-fit`` (section 4.7).
 
 >>> import numpy as np
 >>> from activemount.mounts import MOUNT_D

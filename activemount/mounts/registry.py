@@ -1,4 +1,4 @@
-"""Deprecated location: the element-model registry moved to :mod:`activemount.io.elements` (moved in 0.1.0).
+"""Deprecated location: the element-model registry moved to :mod:`activemount.io.elements`.
 
 ``from activemount.mounts.registry import NAME`` still works and warns with the new place
 (:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports

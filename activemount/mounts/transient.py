@@ -152,9 +152,8 @@ def simulate(model, excitation, t_end, *, dt=None, rtol=1e-5, atol=None, method=
         ODEPACK through ``scipy.integrate.odeint``: its step loop runs in
         compiled code, Python is entered only for the right-hand side and the
         Jacobian) switches between Adams and BDF by itself.  Radau and BDF are
-        ``scipy.integrate.solve_ivp``'s, whose step loop is Python: on the 10 s
-        realistic profile with the free decoupler they were 15 to 25 times
-        slower (``benchmarks/bench_transient.py``).
+        ``scipy.integrate.solve_ivp``'s, whose step loop is Python, so they
+        are much slower (``benchmarks/bench_transient.py`` compares them).
     jacobian : {"analytic", "finite-difference"}
         Jacobian handed to the stiff solver for the nonlinear model: the
         closed form (:meth:`NonlinearHydraulicMount.jacobian`, default) or

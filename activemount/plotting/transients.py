@@ -37,8 +37,8 @@ def plot_transients(responses, labels=None, signals=("F_T", "p_1", "p_2"), show_
     review_sign : bool
         Plot ``x`` and ``F_T`` in the review's sign (negative under load,
         ``x = -x_review``, docs/theory.md#conventions) to compare with the
-        figures of [Review]; pressures are unaffected.  (Formerly ``seed_sign``,
-        still accepted with a deprecation warning.)
+        figures of [Review]; pressures are unaffected.  (``seed_sign`` is a
+        deprecated alias, accepted with a warning.)
     styles : sequence of dict, optional
         Matplotlib keyword arguments per response.
     title : str, optional

@@ -22,9 +22,9 @@ and every step is a stacked numpy operation (no Python loop over designs):
 * FRFs per unit torque by direct inversion ``[K + j omega C - omega^2 M] Q = f_T``.
 
 BLAS runs single-threaded inside these functions (``threadpoolctl``): the
-matrices are 6x6 and 12x12, and on this 2-core machine OpenBLAS's threads made
-stacked small products several times slower (the same finding as in
-:mod:`activemount.system.frf`).
+matrices are 6x6 and 12x12, too small for BLAS threads to pay for their
+synchronisation, which slows stacked small products down (as in
+:mod:`activemount.system.frf`; docs/theory.md#numerics, item 6).
 """
 
 from __future__ import annotations
@@ -466,9 +466,9 @@ def _complex_modes(d, M, K, C, shapes):
 
 
 #: Designs per block of :func:`modes_batch`: temporaries (first-order matrices, eigenvectors, metrics) are
-#: allocated per block, so memory is bounded by the output.  Measured on the 4-mount system at 1e5 designs
-#: against one stacked ``eig`` of all designs: 2000 -> 1.14, 5000 -> 1.05, 10000 -> 0.97, 20000 -> 0.85,
-#: unblocked 1.32 (medians of 5 interleaved rounds); 10000 keeps the temporaries near 100 MB.
+#: allocated per block, so memory is bounded by the output.  Blocks of this size cost no more time than one
+#: stacked ``eig`` of all designs (smaller blocks pay per-call overhead) and keep the temporaries near
+#: 100 MB; ``benchmarks/bench_sweep.py`` measures the blocked engine against that floor.
 MODES_BLOCK = 10_000
 
 

@@ -758,9 +758,10 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
         fails there, correct the search (module docstring); ``feasible`` then
         means met on both.  With two objectives, the returned best point is
         judged (the front and its ``feasible`` flags are the search's, on the
-        file's basis).  Judging one layout costs about 15 ms on the shipped
-        4-mount layout; the stand-in makes the search up to about five times
-        slower (8 starts of ``designs/layout_optimisation.toml``).
+        file's basis).  Judging the best layout costs a few single-system
+        solves; the batched stand-in for the complex modes makes each search
+        step several times dearer than the static-rate search (``verify=False``
+        skips both).
 
     Returns
     -------
@@ -774,7 +775,7 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
     """
     # One BLAS thread throughout: SLSQP's small dense algebra then gives the same bits whatever the
     # process's thread settings (a Dask client in the same process changes them), so runs are reproducible,
-    # and tiny-matrix BLAS is faster single-threaded on this machine anyway.
+    # and BLAS threads gain nothing on matrices this small.
     with single_threaded_blas():
         return _optimize_layout(system, variables, objectives, constraints, kind=kind, static=static, f_hz=f_hz,
                                 method=method, starts=starts, seed=seed, maxiter=maxiter,

@@ -8,39 +8,16 @@ yaw-bounce mode at 12.1 Hz 68 % rz and 18 % z) then trade labels between
 samples although neither changes its character: the bounce "frequency" jumps
 to the other mode's.
 
-Tracking compares every sampled mode with the nominal system's modes by the
-**mass-weighted modal assurance criterion** [Allemang1982]
-
-    ``MAC_rs = |phi_r^H M psi_s|^2 / (Re(phi_r^H M phi_r) Re(psi_s^H M psi_s))``
-
-(``phi_r`` a nominal shape, ``psi_s`` a sampled one, ``M`` the rigid-body mass
-matrix; for complex modes the displacement part of the eigenvector and the
-modulus of the complex inner product).  The weighting is the kinetic energy:
-an unweighted MAC of the six CG coordinates would add metres to radians and
-depend on the units and the reference point, and with the inertia coupling of
-a 6-DOF rigid body distinct modes are not orthogonal in it.  In the ``M``
-inner product the real modes of one ``M`` are orthonormal, so the MAC matrix
-of two systems with the same powertrain is doubly stochastic (``C = Phi^T M
-Psi`` is orthogonal; rows and columns of ``C**2`` sum to 1) and the MAC of a
-system with itself is the identity.  (Complex modes of light, non-proportional
-damping are nearly so.)
-
-Each nominal mode is then assigned one sampled mode by the optimal one-to-one
-assignment (``scipy.optimize.linear_sum_assignment`` on ``1 - MAC``).
-Vectorised: when the best-matching sampled mode of every nominal mode is a
-different one (nearly every design), that choice maximises every term of the
-sum at once and is the optimum; only the designs where two nominal modes
-prefer the same sampled mode go through ``linear_sum_assignment``.  An
-assigned pair with MAC below :data:`MAC_THRESHOLD` (0.5) is *unmatched*: by
-the doubly stochastic property a MAC above one half is the unique largest of
-its row and column (no other mode can claim either partner), while below it
-the sampled mode is as much another mode as this one.  A tracked mode carries
-the nominal mode's label; an unmatched one has no label (its quantities are
-NaN in that design).
-
-With a repeated nominal frequency the nominal shapes are any basis of the
-eigenspace and tracking against them is arbitrary; the nominal layout is
-expected to have distinct modes.
+Tracking compares every sampled mode with the nominal system's modes by the **mass-weighted modal
+assurance criterion** [Allemang1982] (weighted by the kinetic energy, so that it does not depend on
+units or the reference point, and the MAC matrix of two systems with the same powertrain is doubly
+stochastic), then assigns each nominal mode one sampled mode by the optimal one-to-one assignment
+(``scipy.optimize.linear_sum_assignment`` on ``1 - MAC``, vectorised where the row maxima are
+distinct).  An assigned pair with MAC below :data:`MAC_THRESHOLD` (0.5) is *unmatched* (above one half
+a MAC is the unique largest of its row and column): it has no label and its quantities are NaN in that
+design.  A tracked mode carries the nominal mode's label.  The nominal layout is expected to have
+distinct modes (a repeated frequency has no defined shapes to track).  The derivation and the shipped
+sweep's numbers: ``docs/theory.md#design-at-scale`` (section 14.1).
 """
 
 from __future__ import annotations

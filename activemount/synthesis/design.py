@@ -1,4 +1,4 @@
-"""Deprecated location: design files moved to :mod:`activemount.io.design` (moved in 0.1.0).
+"""Deprecated location: design files moved to :mod:`activemount.io.design`.
 
 ``from activemount.synthesis.design import NAME`` still works and warns with the new place
 (:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports

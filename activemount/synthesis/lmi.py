@@ -1,103 +1,22 @@
 """LMI synthesis: output-feedback H-infinity and H2 with controller reconstruction.
 
-Change of variables of Scherer, Gahinet & Chilali (1997), "Multiobjective
-output-feedback control via LMI optimization", IEEE TAC 42(7):896-911; the
-H-infinity existence conditions are those of Gahinet & Apkarian (1994), "A linear
-matrix inequality approach to H-infinity control", Int. J. Robust Nonlinear
-Control 4:421-448).
-With symmetric ``X, Y`` and ``Ah, Bh, Ch, Dh`` the closed-loop conditions are
-affine; the controller (``D22 = 0``) is recovered from ``M N^T = I - X Y``::
+:func:`hinf_lmi` and :func:`h2_lmi` solve the existence conditions of Gahinet & Apkarian (1994) in the
+linearizing change of variables of Scherer, Gahinet & Chilali (1997), with Clarabel called directly (any
+other solver name runs the same cone program through cvxpy), and recover the controller from
+``M N^T = I - X Y``.  Near the optimum ``I - X Y`` is close to singular, so the controller comes from a
+second solve at the level relaxed by ``backoff`` that keeps ``X`` and ``Y`` well coupled (the largest
+margin ``t`` in ``[[X, t I], [t I, Y]] >= 0``, with a small tie-break that makes the choice unique).
+For H-infinity the optimal level is solved in the elimination (projection) form and the controller
+variables follow from the central solution of Iwasaki & Skelton (1994).  Before any LMI the plant is
+brought to a minimal realization and time is rescaled (the LMIs' accuracy depends on the coordinates);
+every controller is verified on the closed loop with the full plant, never taken from the solver's claim.
+:func:`level_degeneracy` reports an optimal level that is a frequency-wise lower bound no controller can
+beat (the level then does not determine the controller: the evaluation tells controllers apart).  Each
+solve runs in a bounded child process (:func:`activemount.synthesis.riccati.run_bounded`) with Clarabel's
+own time limit as a second guard.
 
-    Dk = Dh
-    Ck = (Ch - Dk C2 X) M^-T
-    Bk = N^-1 (Bh - Y B2 Dk)
-    Ak = N^-1 (Ah - N Bk C2 X - Y B2 Ck M^T - Y (A + B2 Dk C2) X) M^-T
-
-Before any LMI the plant is brought to a minimal realization (slycot
-``tb01pd``; its error is checked by ``ab13dd`` and the reduction dropped if it
-is not negligible).  The shipped H-infinity problem has four uncontrollable states
-(four force weights with the same poles driven by two inputs: at each of those
-eigenvalues the geometric multiplicity 4 exceeds the rank of ``B``, so two
-modes per eigenvalue cannot be excited); they left the LMIs free directions
-(the solver's path chose them) and cost a quarter of the variables.  Every
-controller is verified on the closed loop with the *full* plant.
-
-H-infinity (:func:`hinf_lmi`), two solves:
-
-1. The optimal level ``gamma_optimal`` in the *elimination (projection) form*
-   of Gahinet & Apkarian (1994): the controller variables projected out,
-   two LMIs in ``X`` (``R``) and ``Y`` (``S``) alone (on the null spaces of
-   ``[B2^T, D12^T]`` and ``[C2, D21]``) and the coupling ``[[X, I], [I, Y]]
-   >= 0`` (Boyd, El Ghaoui, Feron & Balakrishnan 1994, the elimination
-   lemma), non-strict (the same infimum; near the optimum ``X`` and ``Y``
-   grow without bound, so a strictness margin would move the level by far
-   more than its size).  It is solved in the plant's own (time-scaled) coordinates: the
-   earlier balancing solve before it took 144 iterations on the 24-state
-   plant and stopped at a level of 4.41 where 1.86 is the optimum, and a
-   diagonal scaling from the plant's Gramians, tried in its place, ended the
-   level 7.9 % high on the Skogestad & Postlethwaite mixed-sensitivity example
-   (a weight pole at -1e-3 rad/s) and 0.2 % high on the two-mount bar.
-2. The states are rescaled (diagonal, powers of two) so that this solution's
-   ``X`` and ``Y`` have equal diagonals, and one reconstruction solve at the relaxed level
-   ``gamma_optimal (1 + backoff)`` chooses ``X, Y`` by a *secondary
-   criterion*: the largest coupling margin ``t`` in ``[[X, t I], [t I, Y]]
-   >= 0`` (``I - X Y`` away from singular), with a small strictly convex
-   term ``delta (||X||^2 + ||Y||^2) / rho^2`` that makes the choice unique.
-   The margin ``t`` is invariant under a change of state coordinates, and
-   ``t^2`` is the LMI counterpart of ``gamma^2 / rho(X_inf Y_inf)`` of the
-   Riccati route; on the shipped H-infinity problem the LMI reached ``t`` =
-   6.47 against 6.48 from the Riccati solutions, and its controller came out
-   the same in three runs, within 7 % of the Riccati (central) controller's
-   frequency response over 1-500 Hz.  A fixed cap ``t
-   <= 2`` (the earlier reconstruction) left ``X, Y`` undetermined once the
-   cap was reached, so the controller depended on the solver's path (5.50
-   to 5.95 dB in the band between runs).  For those fixed ``X, Y`` the
-   change-of-variables LMI is affine in ``[[Ah, Bh], [Ch, Dh]]`` with
-   constant outer factors, and its central solution (Iwasaki & Skelton 1994,
-   "All controllers for the general H-infinity control problem: LMI
-   existence conditions and state space formulas", Automatica
-   30(8):1307-1317) gives the controller variables in closed form.  The
-   controller is accepted when its closed loop (full plant) is stable with a
-   norm at most the level (``ab13dd``); otherwise further reconstruction
-   forms are tried (:data:`_CENTRAL_ATTEMPTS`) and, last, the
-   change-of-variables LMI itself is solved at the level.
-
-Where the time went (the 24-state shipped problem, before this layout): the
-balancing solve 4.1 s (144 iterations), the coupled solve 3.3 s (21), the
-reconstruction 1.5 s (13); cvxpy's canonicalization 0.03-0.06 s of each.
-The cost is Clarabel's iterations: each factors a KKT system whose dense
-blocks are the cones' scalings (the ``2n`` coupling block dominates).  What
-helped (measured): the minimal realization (20 states instead of 24), one
-BLAS and one Clarabel thread on the shared two-core machine (0.61 s instead
-of 1.1 s for the same 13 iterations: the threads fought over the cores),
-no iterative refinement of the KKT solves (0.42 s; the closed loop checks
-the result anyway), and the cone program assembled here in Clarabel's own
-form (``PSDTriangleConeT``, scaled upper triangle by columns) instead of
-through cvxpy (0.01-0.02 s instead of 0.09 s per problem).  Another solver
-name runs the same cone program through cvxpy.  Clarabel has no warm start;
-what carries over between the solves is the level and the coordinates.
-
-Degenerate optimum: :func:`level_degeneracy` reports when the optimal level
-is a frequency-wise lower bound that no controller can beat (the weighted
-open-loop response at a frequency where the control input has no authority,
-or which the measurement cannot see): then the level does not determine the
-controller, and the evaluation, not the norm, tells controllers apart.
-
-H2 (:func:`h2_lmi`) keeps the change-of-variables LMIs (a level solve, then
-a reconstruction solve at the relaxed level with the largest coupling
-margin), on the same minimal, scaled realization.  Its optimum is not
-attained when a Riccati solution is singular (states that the disturbance
-does not excite, e.g. the command weight's, which the controller knows
-exactly): the LMI variable then grows without bound and the solver stops
-early; the error says so (:func:`_h2_diagnosis`).
-
-Time is rescaled, ``s -> alpha s`` with ``alpha`` the geometric mean of the
-extreme plant pole magnitudes (the H-infinity norm is invariant, the H2 norm
-scales by ``sqrt(alpha)``): on a 12-state two-mount problem with weights from
-20 to 400 Hz Clarabel returned "optimal_inaccurate" 4 % above the Riccati
-value in 2.2 s without it, and the optimum in 0.4 s with it.  Each solve runs
-in a bounded child process (:func:`activemount.synthesis.riccati.run_bounded`)
-with Clarabel's own time limit as a second guard (docs/theory.md#numerics).
+The derivation, the reconstruction's secondary criterion, the scaling and conditioning argument and the
+evidence behind each choice: ``docs/theory.md#lmi-route`` (section 11.4) and ``docs/theory.md#numerics``.
 """
 
 from __future__ import annotations
@@ -122,9 +41,9 @@ DEFAULT_BACKOFF = 1e-3
 DEGENERACY_RTOL = 2e-3
 #: Strictness margin of the LMIs, relative to the data's scale.
 _EPS = 1e-10
-#: Clarabel settings (measured on the 20-state shipped problem, two shared cores): one thread (faer's
-#: second thread made the same 13 iterations 1.8 times slower) and no iterative refinement of the KKT
-#: solves (30 % of the time; every controller is verified on the closed loop).
+#: Clarabel settings: one thread (on these small dense KKT systems a second thread competes for the cores
+#: more than it helps) and no iterative refinement of the KKT solves (every controller is verified on the
+#: closed loop anyway).
 _CLARABEL_SETTINGS = dict(max_threads=1, iterative_refinement_enable=False)
 #: Rank tolerance of the minimal realization (``tb01pd``) and the relative H-infinity error
 #: ``||P - P_min|| / ||P||`` above which the full realization is kept.
@@ -576,10 +495,10 @@ def _reconstruction_program(data, n, level, mu, rho, *, t_cap=None, bounded=Fals
 
 #: Reconstruction solves tried in turn, each verified on the closed loop: (name, margin of the projected
 #: LMIs relative to the level, cap on the coupling ``t`` or None, bound ``X, Y <= rho I``, tie-break weight).
-#: The first is the secondary criterion of the module docstring.  The others are the earlier forms, kept
-#: as fallbacks: with ``t <= 2`` the 28-state two-actuator problem took 11 iterations where ``t``
-#: unbounded made Clarabel fail (on the 28-state realization before the minimal realization); the
-#: two-mount bar cannot reach ``t = 2`` at the level and needed the bounded, uncapped form (t = 1.12).
+#: The first is the secondary criterion (docs/theory.md#lmi-route).  The others are fallbacks: a cap
+#: ``t <= 2`` solves where an unbounded ``t`` can make Clarabel fail (the full 28-state realization of the
+#: two-actuator problem); the two-mount bar cannot reach ``t = 2`` at the level and needs the bounded,
+#: uncapped form (t = 1.12).
 _CENTRAL_ATTEMPTS = (
     ("largest coupling margin", 1e-6, None, False, _TIE_BREAK),
     ("coupling margin t <= 2", 1e-6, 2.0, False, 0.0),
@@ -589,10 +508,10 @@ _CENTRAL_ATTEMPTS = (
 
 
 def _hinf_worker(A, B, C, D, nmeas, ncon, solver, backoff, time_limit):
-    """H-infinity LMI: minimal realization, the optimal level, one reconstruction solve (module docstring)."""
+    """H-infinity LMI: minimal realization, the optimal level, one reconstruction solve (docs/theory.md#lmi-route)."""
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=1):  # BLAS threads spin against the solver's on a shared machine
+    with threadpool_limits(limits=1):  # BLAS threads would compete with the solver for the cores
         return _hinf_solve(A, B, C, D, nmeas, ncon, solver, backoff, time_limit)
 
 
@@ -738,7 +657,7 @@ def _h2_diagnosis(A, B, C, D, nmeas, ncon):
 
 
 def _h2_worker(A, B, C, D, nmeas, ncon, solver, backoff, time_limit):
-    """H2 LMI: minimal realization, the level solve, the reconstruction solve (module docstring)."""
+    """H2 LMI: minimal realization, the level solve, the reconstruction solve (docs/theory.md#lmi-route, item 8)."""
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1):

@@ -235,8 +235,8 @@ class DesignResult(Result):
     generalized_plant: object
     """The :class:`~activemount.synthesis.GeneralizedPlant` designed for (scalings, physical plant, names).
 
-    Formerly ``plant`` (a deprecated alias now), while this name held the plain
-    state space that is now :attr:`physical_generalized_plant`."""
+    ``plant`` is a deprecated alias of this attribute; the plain state space is
+    :attr:`physical_generalized_plant`."""
     nmeas: int
     """Number of measurements (controller inputs)."""
     ncon: int

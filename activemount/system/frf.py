@@ -127,8 +127,8 @@ def direct_response(system, f_hz, inputs=None):
     Solves ``[sum_e g_e K_e(omega) g_e^T + j omega C_b + K_b - omega^2 M] Q = F``
     at every frequency in one batched solve, with each element's own
     frequency-dependent ``K_e(omega)`` (no state-space realization needed).
-    BLAS runs single-threaded here: the matrices are tiny, and on a loaded
-    2-core machine OpenBLAS's threads made the products 10x slower.
+    BLAS runs single-threaded here: the matrices are too small for BLAS
+    threads to pay for their synchronisation (docs/theory.md#numerics).
 
     Parameters
     ----------
@@ -178,7 +178,7 @@ def _direct_response(system, f_hz, inputs=None):
         coef[:, ne + 1] = 1.0
         coef[:, ne + 2] = 1j * w
     # One real product on the interleaved (re, im) layout builds every D(omega) in place:
-    # OpenBLAS's complex gemm on these thin matrices was measured 100x slower than real gemm here.
+    # complex gemm on these thin matrices is far slower than one real product on the interleaved layout.
     D = np.empty((nf, n, n), dtype=complex)
     np.matmul(coef.view(float), _interleave(mats), out=D.reshape(nf, n * n).view(float))
     for j, base in system.frf_bases:

@@ -1,4 +1,4 @@
-"""Deprecated location: system files are read by :mod:`activemount.io.system` (moved in 0.1.0).
+"""Deprecated location: system files are read by :mod:`activemount.io.system`.
 
 ``from activemount.system.loader import NAME`` still works and warns with the new place
 (:data:`activemount.deprecation.MOVED_NAMES`); importing this module imports

@@ -22,7 +22,7 @@ FMU_ACCURACY = {"linear": 1e-6, "nonlinear": 1e-5}
 #: integrator (fmpy's CVode in model exchange) and the nonlinear FMU's own co-simulation integrator use unless
 #: told otherwise.  CVode's error, relative to the output's peak, measured at most 4e4 times its tolerance on
 #: the shipped models under step and sine inputs held over 0.1 ms samples (the 6-DOF plant's step; the
-#: nonlinear mount 3.3e4 on the unloading step): 1e-6 (the former default) left the plant 1.2 % off.  The
+#: nonlinear mount 3.3e4 on the unloading step): a tolerance of 1e-6 leaves the plant 1.2 % off.  The
 #: tolerance meeting :data:`FMU_ACCURACY` is at most 1e-6 / 4e4 = 2.5e-11; 1e-11 gives 3e-7 (plant) and
 #: 7e-7 (nonlinear).
 DEFAULT_TOLERANCE = 1e-11

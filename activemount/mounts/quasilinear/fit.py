@@ -467,7 +467,7 @@ def _residual_trend(blocks, model, amplitudes_mm, varying):
 
 # -------------------------------------------------------------- estimation
 def _read_deprecated_path(path):
-    """The former call form ``estimate_quasilinear(path)``: the file read by the io layer, with a warning."""
+    """The deprecated call form ``estimate_quasilinear(path)``: the file read by the io layer, with a warning."""
     # The one import of the io layer from mounts, at call time and for a deprecated form only
     # (tests/test_layering.py DEPRECATED_UPWARD_IMPORTS).
     from ...io.stiffness import read_stiffness_data

@@ -31,8 +31,8 @@ measured mounts are close to linear in ``X`` over the measured range (flow
 losses ``R_i`` growing with the flow amplitude, the upper-chamber bulge
 compliance ``C_1`` with the pressure amplitude), and on synthetic mounts with
 known laws linear interpolation of the exact parameters is within 1.3 % of
-``|K|`` between amplitudes where the former log-log interpolation (a power
-law per interval) was off by up to 7.6 % and 6.6 degrees, because a power
+``|K|`` between amplitudes where a log-log interpolation (a power law per
+interval) is off by up to 7.6 % and 6.6 degrees, because a power
 law through two amplitudes bends the other way between them
 (``docs/theory.md#quasi-linear``).  Outside the measured range the amplitude
 is clamped to the nearest measured one with a
