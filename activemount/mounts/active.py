@@ -9,10 +9,10 @@ the actuator displacement.  ``K_TP`` is the dynamic stiffness with the actuator 
 passive analyses see an active mount as the passive element ``K_TP``; the static load is carried by
 the rubber and ``x_A`` is a dynamic (zero-mean) signal.  The command ``u`` (m) reaches ``x_A``
 through an optional :class:`Actuator` model of unit DC gain (ideal, first or second order), which also
-carries the stroke limit ``stroke_limit_m`` and the peak force ``peak_force_n``: a linear block cannot
-enforce them, so they are checked wherever a stroke is reported
-(:func:`activemount.active_input.check_actuators`).  The actuator force is linear in the two monitored
-signals, ``F_A = c_x x_A + c_p p`` (:meth:`ActiveElement.actuator_force_coefficients`).
+carries the stroke and force limits: a linear block cannot enforce them, so they are checked wherever a
+stroke is reported.  The actuator force (on the actuator's moving part) is linear in the two monitored
+signals, ``F_A = c_x x_A + c_p p`` (:meth:`ActiveElement.actuator_force_coefficients`,
+``docs/theory.md#actuator-limits``).
 
 :class:`HydraulicActiveMount` is :class:`~activemount.mounts.HydraulicMount` (the same parameter names,
 ``k_r, b_r, A_r``, ...) with an actuator piston of area ``A_A`` in the upper chamber;
