@@ -687,3 +687,21 @@ def test_device_bound_keeps_the_stroke_keyword(active_system):
     with pytest.warns(DeprecationWarning, match="keyword 'stroke_m' is deprecated; use 'stroke_limit_m'"):
         old = device.bound(f, ["engine_Fr"], 100.0, stroke_m=0.5e-3)
     assert old is device.bound(f, ["engine_Fr"], 100.0, stroke_limit_m=0.5e-3)  # the same cached bound
+
+
+def test_time_windows_end_in_s_and_the_piston_stroke_is_named():
+    from activemount.active.engine import demodulate, slider_crank_order_torques
+
+    t = np.linspace(0.0, 1.0, 2001)
+    phi = 2 * np.pi * 10.0 * t  # 600 rpm
+    y = np.cos(2 * phi + 0.3)
+    new = demodulate(t, y, phi, 2.0, t_start_s=0.2, t_end_s=0.9)
+    with pytest.warns(DeprecationWarning, match="keyword 't_start' is deprecated; use 't_start_s'"):
+        assert demodulate(t, y, phi, 2.0, t_start=0.2, t_end_s=0.9) == new
+    with pytest.warns(DeprecationWarning, match="keyword 't_end' is deprecated; use 't_end_s'"):
+        assert demodulate(t, y, phi, 2.0, t_start_s=0.2, t_end=0.9) == new
+    rpm = [1500.0, 3000.0]
+    with pytest.warns(DeprecationWarning, match="keyword 'stroke_m' is deprecated; use 'piston_stroke_m'"):
+        old = slider_crank_order_torques(rpm, (2.0,), stroke_m=0.09, n_samples=720)
+    same = slider_crank_order_torques(rpm, (2.0,), piston_stroke_m=0.09, n_samples=720)
+    np.testing.assert_array_equal(old["amplitude_nm"], same["amplitude_nm"])

@@ -79,11 +79,11 @@ def test_demodulation_of_a_known_signal_and_bad_windows():
     t = np.linspace(0, 1, 20001)
     phi = 2 * np.pi * 25 * t  # 1500 rpm
     y = np.vstack([3.0 * np.cos(2 * phi + 0.4), 1.0 + 0.5 * np.cos(4 * phi)])
-    Y = demodulate(t, y, phi, 2.0, t_start=0.1, t_end=0.93)
+    Y = demodulate(t, y, phi, 2.0, t_start_s=0.1, t_end_s=0.93)
     assert Y[0] == pytest.approx(3.0 * np.exp(0.4j), rel=1e-6)
     assert abs(Y[1]) < 1e-6                                  # a mean and order 4 are orthogonal to order 2
     with pytest.raises(ParameterError, match="less than one cycle"):
-        demodulate(t, y[0], phi, 2.0, t_start=0.0, t_end=0.015)
+        demodulate(t, y[0], phi, 2.0, t_start_s=0.0, t_end_s=0.015)
 
 
 def test_slider_crank_orders_by_physics():

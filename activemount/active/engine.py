@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..deprecation import renamed_keywords
 from ..errors import OutOfRangeError, ParameterError, ShapeError
 from ..results import Result, json_safe
 from ..validation import check
@@ -388,11 +389,12 @@ def _whole_cycles(phi, order, t, t_start, t_end):
     return sel, a, a + order * unit * units, units
 
 
-def demodulate(t_s, y, crank_angle, order, *, t_start=None, t_end=None):
+@renamed_keywords(t_start="t_start_s", t_end="t_end_s")
+def demodulate(t_s, y, crank_angle, order, *, t_start_s=None, t_end_s=None):
     """Complex amplitude of order ``order`` in a sampled signal, over whole cycles.
 
     ``Y = (2 / Phi) int y e^{-j n phi} d(n phi)`` over the largest whole number
-    of crank revolutions in ``[t_start, t_end]`` (two for a half order: the
+    of crank revolutions in ``[t_start_s, t_end_s]`` (two for a half order: the
     other orders stay orthogonal), ``Phi`` the order angle spanned, by the
     trapezoidal rule in the order angle, so that ``y = Re(Y e^{j n phi})`` for
     a pure order signal.  At a steady speed over whole cycles this is exact up
@@ -403,8 +405,8 @@ def demodulate(t_s, y, crank_angle, order, *, t_start=None, t_end=None):
     t_s, y, crank_angle : array_like
         Times (s), the signal (any unit; several signals as rows) and the crank angle (rad) at each time.
     order : float
-    t_start, t_end : float, optional
-        Window, s (default: the whole signal).
+    t_start_s, t_end_s : float, optional
+        Window, s (default: the whole signal; ``t_start``, ``t_end`` are their deprecated names).
 
     Returns
     -------
@@ -415,7 +417,8 @@ def demodulate(t_s, y, crank_angle, order, *, t_start=None, t_end=None):
     phi = np.asarray(crank_angle, dtype=float)
     Y = np.atleast_2d(np.asarray(y, dtype=float))
     n = check("order", order, shape=(), positive=True)
-    sel, a, b, _ = _whole_cycles(phi, n, t, t[0] if t_start is None else t_start, t[-1] if t_end is None else t_end)
+    sel, a, b, _ = _whole_cycles(phi, n, t, t[0] if t_start_s is None else t_start_s,
+                                 t[-1] if t_end_s is None else t_end_s)
     theta = n * phi[sel]
     ys = Y[:, sel]
     # Trapezoids in the order angle, cut exactly at the whole-cycle end b (linear interpolation).
@@ -479,12 +482,12 @@ def order_track(t_s, y, crank_angle, order, *, cycles=4):
 
 # ----------------------------------------------------------------------------- the representative inline four
 @functools.lru_cache(maxsize=8)
-def _cycle_torque_parts(bore_m, stroke_m, rod_m, compression_ratio, p_intake_pa, p_exhaust_pa, imep_pa, gamma,
+def _cycle_torque_parts(bore_m, piston_stroke_m, rod_m, compression_ratio, p_intake_pa, p_exhaust_pa, imep_pa, gamma,
                         wiebe_a, wiebe_m, start_deg, duration_deg, cylinders, n_samples):
     """Gas torque of the whole engine and its inertia torque per (rad/s)^2 per kg, on one working cycle."""
-    r, lam = stroke_m / 2, stroke_m / 2 / rod_m
+    r, lam = piston_stroke_m / 2, piston_stroke_m / 2 / rod_m
     Ap = np.pi * bore_m**2 / 4
-    Vd = Ap * stroke_m
+    Vd = Ap * piston_stroke_m
     Vc = Vd / (compression_ratio - 1)
     c = np.arange(n_samples) * 4 * np.pi / n_samples - 2 * np.pi  # cycle angle from gas-exchange TDC, -360..360 deg
     s, co = np.sin(c), np.cos(c)
@@ -524,8 +527,9 @@ def _cycle_torque_parts(bore_m, stroke_m, rod_m, compression_ratio, p_intake_pa,
     return gas, inertia, float(p.max()), float(Q)
 
 
-def slider_crank_order_torques(rpm, orders=(2.0, 4.0), *, bore_m=0.081, stroke_m=0.0873, rod_m=0.140,
-                               compression_ratio=10.5, reciprocating_mass_kg=0.55, imep_pa=4.0e5,
+@renamed_keywords(stroke_m="piston_stroke_m")
+def slider_crank_order_torques(rpm, orders=(2.0, 4.0), *, bore_m=0.081, piston_stroke_m=0.0873,
+                               rod_m=0.140, compression_ratio=10.5, reciprocating_mass_kg=0.55, imep_pa=4.0e5,
                                p_intake_pa=0.6e5, p_exhaust_pa=1.05e5, gamma=1.3, wiebe_a=5.0, wiebe_m=2.0,
                                combustion_start_deg=-15.0, combustion_duration_deg=60.0, cylinders=4,
                                n_samples=7200):
@@ -549,8 +553,9 @@ def slider_crank_order_torques(rpm, orders=(2.0, 4.0), *, bore_m=0.081, stroke_m
         Speeds, rev/min.
     orders : sequence of float
         Orders wanted (multiples of 0.5).
-    bore_m, stroke_m, rod_m, compression_ratio, reciprocating_mass_kg
-        Geometry (m), compression ratio, reciprocating mass per cylinder (kg).
+    bore_m, piston_stroke_m, rod_m, compression_ratio, reciprocating_mass_kg
+        Geometry (m: the piston stroke is not an actuator's, hence its name; ``stroke_m`` is its deprecated
+        name), compression ratio, reciprocating mass per cylinder (kg).
     imep_pa, p_intake_pa, p_exhaust_pa : float
         Load: indicated mean effective pressure and the gas-exchange pressures (Pa).
     gamma, wiebe_a, wiebe_m, combustion_start_deg, combustion_duration_deg : float
@@ -568,7 +573,7 @@ def slider_crank_order_torques(rpm, orders=(2.0, 4.0), *, bore_m=0.081, stroke_m
     """
     r = np.atleast_1d(check("rpm", rpm, positive=True))
     orders = [check("order", o, shape=(), positive=True) for o in orders]
-    gas, inertia, p_max, _ = _cycle_torque_parts(bore_m, stroke_m, rod_m, compression_ratio, p_intake_pa,
+    gas, inertia, p_max, _ = _cycle_torque_parts(bore_m, piston_stroke_m, rod_m, compression_ratio, p_intake_pa,
                                                  p_exhaust_pa, imep_pa, gamma, wiebe_a, wiebe_m,
                                                  combustion_start_deg, combustion_duration_deg, int(cylinders),
                                                  int(n_samples))

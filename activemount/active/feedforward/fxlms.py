@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...deprecation import renamed_keywords
 from ...errors import ParameterError, SolverError
 from ...results import Result, json_safe
 from ...validation import check, check_choice
@@ -149,7 +150,8 @@ def _info(resp):
     return info
 
 
-def order_amplitudes(response, signals=None, *, t_start=None, t_end=None, order=None):
+@renamed_keywords(t_start="t_start_s", t_end="t_end_s")
+def order_amplitudes(response, signals=None, *, t_start_s=None, t_end_s=None, order=None):
     """Complex amplitudes of the order in a :func:`simulate_fxlms` response, by demodulation over whole cycles.
 
     Parameters
@@ -158,8 +160,8 @@ def order_amplitudes(response, signals=None, *, t_start=None, t_end=None, order=
         From :func:`simulate_fxlms`.
     signals : list of str, optional
         Output names (default: every output).
-    t_start, t_end : float, optional
-        Window (s); default: the last quarter of the run.
+    t_start_s, t_end_s : float, optional
+        Window (s); default: the last quarter of the run (``t_start``, ``t_end`` are their deprecated names).
     order : float, optional
         Default: the controlled order.
 
@@ -176,10 +178,10 @@ def order_amplitudes(response, signals=None, *, t_start=None, t_end=None, order=
         if n not in response.output_labels:
             raise ParameterError(f"signals: unknown output {n!r}; outputs are {', '.join(response.output_labels)}")
         rows.append(list(response.output_labels).index(n))
-    t0 = t[0] + 0.75 * (t[-1] - t[0]) if t_start is None else t_start
-    t1 = t[-1] if t_end is None else t_end
+    t0 = t[0] + 0.75 * (t[-1] - t[0]) if t_start_s is None else t_start_s
+    t1 = t[-1] if t_end_s is None else t_end_s
     Y = demodulate(t, np.asarray(response.outputs)[rows], info.crank_angle_rad, info.order if order is None else order,
-                   t_start=t0, t_end=t1)
+                   t_start_s=t0, t_end_s=t1)
     return dict(zip(names, np.atleast_1d(Y)))
 
 
