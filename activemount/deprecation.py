@@ -7,7 +7,8 @@ the new name and a :class:`DeprecationWarning` names the new one.  Giving both
 the old and the new name is an error, never a silent choice.
 
 Public names that moved to another module, and modules that moved, are listed
-in :data:`MOVED_NAMES` and :data:`MOVED_MODULES` (the one inventory).  The old
+in :data:`MOVED_NAMES` and :data:`MOVED_MODULES` (the one inventory); public
+names renamed in place, in :data:`RENAMED_NAMES`.  The old
 location resolves them on first use through a PEP 562 module ``__getattr__``
 (:func:`moved_getattr`, :func:`moved_module`, or the ``deprecated`` table of
 :func:`activemount._lazy.lazy_exports`), so importing it imports nothing of
@@ -25,8 +26,8 @@ import warnings
 from .errors import ActiveMountDeprecationWarning, ParameterError
 
 __all__ = ["warn_renamed", "take_renamed", "renamed_keywords", "renamed_fields", "deprecated_alias",
-           "RenamedKeyDict", "MOVED_NAMES", "MOVED_MODULES", "moved_names", "resolve_moved", "moved_getattr",
-           "moved_module"]
+           "RenamedKeyDict", "MOVED_NAMES", "RENAMED_NAMES", "MOVED_MODULES", "moved_names", "resolve_moved",
+           "moved_getattr", "moved_module"]
 
 #: Public names that moved, old dotted name -> new dotted name (the module that defines the name, or the
 #: package that re-exports it).  The io layer (0.1.0) moved every file format into :mod:`activemount.io`;
@@ -55,7 +56,7 @@ MOVED_NAMES = {
     "activemount.sweep.spec.load_optimization_spec": "activemount.io.load_optimization_spec",
     "activemount.sweep.spec.load_sweep_spec": "activemount.io.load_sweep_spec",
     "activemount.synthesis.design.Design": "activemount.io.Design",
-    "activemount.synthesis.design.OBJECTIVES": "activemount.io.design.OBJECTIVES",
+    "activemount.synthesis.design.OBJECTIVES": "activemount.io.design.NORMS",
     "activemount.synthesis.design.PLANT_SOURCES": "activemount.io.design.PLANT_SOURCES",
     "activemount.synthesis.design.load_design": "activemount.io.load_design",
     "activemount.synthesis.design.register_plant_source": "activemount.io.register_plant_source",
@@ -89,6 +90,16 @@ MOVED_NAMES = {
     "activemount.synthesis.register_plant_source": "activemount.io.register_plant_source",
     "activemount.synthesis.run_design": "activemount.io.run_design",
     "activemount.synthesis.weight_from_spec": "activemount.io.weight_from_spec",
+}
+
+#: Public names renamed where they are (issue 23, one name per quantity), old dotted name -> new dotted name.
+#: They resolve like :data:`MOVED_NAMES` (the old name at its place, with a warning naming the new one).
+RENAMED_NAMES = {
+    "activemount.mounts.load_sensing.LoadSensingError": "activemount.mounts.load_sensing.LoadSensingAccuracy",
+    "activemount.synthesis.preconditions.OBJECTIVES": "activemount.synthesis.preconditions.NORMS",
+    "activemount.io.design.OBJECTIVES": "activemount.io.design.NORMS",
+    "activemount.sweep.optimize.Objective": "activemount.sweep.optimize.Goal",
+    "activemount.sweep.Objective": "activemount.sweep.Goal",
 }
 
 #: Modules that moved, old module -> the module(s) that hold its names now.  Each old path is a shim
@@ -319,11 +330,11 @@ def moved_names(module):
     Returns
     -------
     dict
-        Old name (relative to ``module``) -> new dotted name, from :data:`MOVED_NAMES`;
+        Old name (relative to ``module``) -> new dotted name, from :data:`MOVED_NAMES` and :data:`RENAMED_NAMES`;
         a former submodule (:data:`MOVED_MODULES`) maps to its own old dotted path (the shim).
     """
     prefix = module + "."
-    out = {old[len(prefix):]: new for old, new in MOVED_NAMES.items()
+    out = {old[len(prefix):]: new for old, new in {**MOVED_NAMES, **RENAMED_NAMES}.items()
            if old.startswith(prefix) and "." not in old[len(prefix):]}
     out.update({old[len(prefix):]: old for old in MOVED_MODULES
                 if old.startswith(prefix) and "." not in old[len(prefix):]})

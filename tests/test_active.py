@@ -344,7 +344,7 @@ def test_registry_preset_overrides_and_actuator():
     explicit = {f: getattr(PIEZO_MOUNT, f) for f in ("k_p", "k_h", "A_s", "k_s", "b_s", "C", "A_L", "k_L",
                                                       "b_L", "k_r", "b_r")}
     assert element_from_spec({"model": "active-piezo", **explicit}) == PIEZO_MOUNT.with_actuator(None)
-    limits = {"stroke_limit_m": PIEZO_MOUNT.stroke_limit_m, "peak_force_n": PIEZO_MOUNT.peak_force_n}
+    limits = {"stroke_limit_m": PIEZO_MOUNT.stroke_limit_m, "force_limit_n": PIEZO_MOUNT.force_limit_n}
     assert element_from_spec({"model": "active-piezo", **explicit, "actuator": limits}) == PIEZO_MOUNT
 
 

@@ -290,6 +290,8 @@ def _actuator_from_spec(value, where):
     if not isinstance(value, dict):
         raise SystemFileError(f"{where}: must be a table with keys {', '.join(_ACTUATOR_KEYS)}, "
                               f"got {type(value).__name__}")
+    # former key names (peak_force_n) are still read, with a DeprecationWarning naming the new key
+    value = take_renamed(value, Actuator._renamed_fields, where, what="key", error=SystemFileError)
     take_keys(value, where, optional=_ACTUATOR_KEYS)
     return Actuator(**value)
 

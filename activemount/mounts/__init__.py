@@ -23,7 +23,7 @@ _getattr, __dir__, __all__ = lazy_exports(__name__, {
     ".quasilinear": ["QuasiLinearMount", "QuasiLinearFit", "estimate_quasilinear"],
     ".stiffness_data": ["StiffnessData"],
     ".rational": ["RationalElement", "RationalFit", "fit_rational"],
-    ".load_sensing": ["LoadSensor", "LoadSensedMount"],
+    ".load_sensing": ["LoadSensor", "LoadSensedMount", "LoadSensingAccuracy"],
     ".active": ["Actuator", "ActiveElement", "HydraulicActiveMount", "PiezoActiveMount", "ACTIVE_MOUNT_D",
                 "PIEZO_MOUNT", "PIEZO_MOUNT_FORCE_LEVER", "get_active_preset"],
 }, deprecated=moved_names(__name__))

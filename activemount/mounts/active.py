@@ -26,7 +26,7 @@ gain: ideal (``x_A = u``), first order ``x_A / u = 1 / (1 + s / omega_a)`` or
 second order ``x_A / u = omega_a^2 / (s^2 + 2 zeta omega_a s + omega_a^2)``.
 ``K_TA`` is always the transfer from ``x_A``; ``K_TU = K_TA * x_A/u`` is the
 transfer from the command.  The stroke limit ``|x_A| <= stroke_limit_m`` and
-the peak force ``peak_force_n`` are properties of the actuator, used by the
+the force limit ``force_limit_n`` are properties of the actuator, used by the
 sinusoidal-input optimum, the least-squares bound and the feedforward
 controllers and checked wherever a stroke is reported
 (:func:`activemount.active_input.check_actuators`); a linear block cannot
@@ -146,6 +146,7 @@ ACTIVE_INPUTS = (*ELEMENT_INPUTS, "u")
 
 
 # ----------------------------------------------------------------- actuator
+@renamed_fields(peak_force_n="force_limit_n")
 @dataclass(frozen=True)
 class Actuator:
     """Actuator dynamics from the command ``u`` (m) to the displacement ``x_A`` (m).
@@ -168,7 +169,7 @@ class Actuator:
     """Damping ratio of the second-order model (> 0); ``None`` for first order or ideal."""
     stroke_limit_m: float | None = None
     """Largest actuator displacement amplitude ``|x_A|`` in m (> 0); ``None`` for unlimited."""
-    peak_force_n: float | None = None
+    force_limit_n: float | None = None
     """Largest force on the actuator's moving part in N (> 0), mean and dynamic parts together; ``None`` for
     unlimited.  Hydraulic-based mount: the piston force ``A_A p_1``; piezoelectric mount: the stack force."""
 
@@ -180,8 +181,8 @@ class Actuator:
                                                allow_none=True, where=where))
         object.__setattr__(self, "stroke_limit_m", check("stroke_limit_m", self.stroke_limit_m, shape=(),
                                                          positive=True, allow_none=True, where=where))
-        object.__setattr__(self, "peak_force_n", check("peak_force_n", self.peak_force_n, shape=(),
-                                                       positive=True, allow_none=True, where=where))
+        object.__setattr__(self, "force_limit_n", check("force_limit_n", self.force_limit_n, shape=(),
+                                                        positive=True, allow_none=True, where=where))
         if self.zeta is not None and self.f_a_hz is None:
             raise ParameterError(f"{where}: parameter 'zeta' = {self.zeta:g} violates the rule: "
                                  "needs 'f_a_hz' (the natural frequency of the second-order model)")
@@ -278,9 +279,13 @@ class ActiveElement(Element):
         return self.actuator.stroke_limit_m
 
     @property
-    def peak_force_n(self):
-        """The actuator's peak force in N, ``None`` when unlimited."""
-        return self.actuator.peak_force_n
+    def force_limit_n(self):
+        """The actuator's force limit in N, ``None`` when unlimited."""
+        return self.actuator.force_limit_n
+
+    # Former name of force_limit_n.  It becomes deprecated_alias("peak_force_n", "force_limit_n", ...) when
+    # activemount/active_input.py (being moved on main) reads force_limit_n; until then it reads quietly.
+    peak_force_n = property(lambda self: self.force_limit_n, doc="Former name of :attr:`force_limit_n`.")
 
     def actuator_force_coefficients(self, f_hz):
         """Coefficients of the actuator force ``F_A = c_x x_A + c_p p`` in the monitored signals.
@@ -526,7 +531,7 @@ ACTIVE_MOUNT_D_AREA_RATIO = 0.25
 #: force ``A_A p_1`` reaches 200 N at 240 kPa, beyond the roughly 100 kPa of
 #: pressure swing below which the upper chamber cavitates: the fluid, not the
 #: actuator's force, is the binding limit after the stroke.
-ACTIVE_MOUNT_D_ACTUATOR = Actuator(stroke_limit_m=1.0e-3, peak_force_n=200.0)
+ACTIVE_MOUNT_D_ACTUATOR = Actuator(stroke_limit_m=1.0e-3, force_limit_n=200.0)
 
 ACTIVE_MOUNT_D = HydraulicActiveMount.from_passive(MOUNT_D, A_A=ACTIVE_MOUNT_D_AREA_RATIO * MOUNT_D.A_r,
                                                    actuator=ACTIVE_MOUNT_D_ACTUATOR)
@@ -692,7 +697,7 @@ class PiezoActiveMount(ActiveElement):
 #: REPRESENTATIVE values: a multilayer piezo stack extends by about 0.1-0.15 % of
 #: its length, so a 60-80 mm stack gives a free stroke of the order of 0.05-0.1 mm;
 #: its blocking force is its stiffness times its free stroke (100 N/um times 80 um).
-PIEZO_ACTUATOR = Actuator(stroke_limit_m=80e-6, peak_force_n=8.0e3)
+PIEZO_ACTUATOR = Actuator(stroke_limit_m=80e-6, force_limit_n=8.0e3)
 
 PIEZO_MOUNT_FORCE_LEVER = PiezoActiveMount(
     k_p=1.0e8, k_h=5.0e8, A_s=3.0e-4, k_s=1.0e5, b_s=2.0e3, C=9.0e-11, A_L=3.0e-3,

@@ -37,13 +37,14 @@ from typing import ClassVar
 
 import numpy as np
 
+from ..deprecation import moved_getattr
 from ..errors import ParameterError
 from ..results import Result, json_safe
 from ..validation import check
 from .elements import Element, _ret, as_f_hz
 from .hydraulic import HydraulicMount
 
-__all__ = ["LoadSensor", "LoadSensedMount", "LoadSensingError"]
+__all__ = ["LoadSensor", "LoadSensedMount", "LoadSensingAccuracy"]
 
 
 @dataclass(frozen=True)
@@ -113,7 +114,7 @@ class LoadSensor:
 
 
 @dataclass(frozen=True, eq=False)
-class LoadSensingError(Result):
+class LoadSensingAccuracy(Result):
     """The load-sensing estimate against the true force of the linear model, per unit deflection."""
 
     f_hz: np.ndarray
@@ -227,10 +228,10 @@ class LoadSensedMount(Element):
         return _ret(f_hz, np.atleast_1d(self.sensor.estimate(f, np.ones_like(P), P)))
 
     def sensing_error(self, f_hz):
-        """:class:`LoadSensingError`: the estimate against the true force ``F_T = K x``, closed form."""
+        """:class:`LoadSensingAccuracy`: the estimate against the true force ``F_T = K x``, closed form."""
         f = as_f_hz(f_hz)
-        return LoadSensingError(f_hz=f, estimate=np.atleast_1d(self.estimate_per_deflection(f)),
-                                true=np.atleast_1d(self.mount.dynamic_stiffness(f)))
+        return LoadSensingAccuracy(f_hz=f, estimate=np.atleast_1d(self.estimate_per_deflection(f)),
+                                   true=np.atleast_1d(self.mount.dynamic_stiffness(f)))
 
     def statespace(self, name=None, internal=False):
         """The mount's block; with ``internal`` also ``F_T_est`` (N) after the mount's internal outputs."""
@@ -247,3 +248,6 @@ class LoadSensedMount(Element):
         D_est = sen.A_r * D[[ip]] + np.array([[sen.k_r, sen.b_r]])
         return control.ss(A, B, np.vstack([C, C_est]), np.vstack([D, D_est]), inputs=list(blk.input_labels),
                           outputs=outs + ["F_T_est"], states=list(blk.state_labels), name=name)
+
+
+__getattr__ = moved_getattr(__name__)
