@@ -219,7 +219,7 @@ def renamed_keywords(**renames):
     return decorate
 
 
-def deprecated_alias(old, new, where):
+def deprecated_alias(old, new, where, quiet_in=()):
     """A read-only property ``old`` that returns attribute ``new`` with a :class:`DeprecationWarning`.
 
     Parameters
@@ -230,6 +230,10 @@ def deprecated_alias(old, new, where):
         The attribute the property reads.
     where : str
         The class the attribute belongs to, named in the warning.
+    quiet_in : tuple of str
+        Package modules that still read ``old`` (not yet updated, e.g. while
+        they move): read from there it does not warn.  Every other caller is
+        warned.  Empty once those modules use ``new``.
 
     Returns
     -------
@@ -238,7 +242,8 @@ def deprecated_alias(old, new, where):
     """
 
     def get(self):
-        warn_renamed(old, new, where, "attribute")
+        if not quiet_in or sys._getframe(1).f_globals.get("__name__") not in quiet_in:
+            warn_renamed(old, new, where, "attribute")
         return getattr(self, new)
 
     return property(get, doc=f"Deprecated name of :attr:`{new}`.")
@@ -248,7 +253,8 @@ def renamed_fields(**renames):
     """Class decorator for a dataclass whose fields were renamed ``old=new``.
 
     The constructor accepts the old keywords (with a warning), the old names
-    read as deprecated attributes, and ``cls._renamed_fields`` holds the map
+    read as deprecated attributes (unless the class defines the old name
+    itself, e.g. a :func:`deprecated_alias` with ``quiet_in``), and ``cls._renamed_fields`` holds the map
     for :meth:`replace` and file readers.
 
     Parameters
@@ -273,7 +279,8 @@ def renamed_fields(**renames):
         cls.__init__ = __init__
         cls._renamed_fields = dict(renames)
         for old, new in renames.items():
-            setattr(cls, old, deprecated_alias(old, new, where))
+            if old not in cls.__dict__:  # an alias the class defines itself (e.g. with quiet_in) is kept
+                setattr(cls, old, deprecated_alias(old, new, where))
         return cls
 
     return decorate

@@ -304,14 +304,14 @@ def _active(S, res, files):
         S.append(("p", "Note: " + n + "."))
     ctrl = res["controllers"]
     if ctrl:
-        head = ["design", "objective", "method", "achieved norm", "solver claim", "order", "stable", "margin",
+        head = ["design", "norm", "method", "achieved norm", "solver claim", "order", "stable", "margin",
                 "design band (Hz)", "solve (s)"]
         rows = []
         for c in ctrl:
             m = c["margins"]
             margin = next((f"{k} {v:.3g}" for k, v in m.items() if isinstance(v, (int, float))), "-")
             band = "-" if c["design_band_hz"] is None else f"{c['design_band_hz'][0]:g}-{c['design_band_hz'][1]:g}"
-            rows.append([c["name"] + "".join(f" = {n}" for n in c["same_as"]), c["objective"], c["method"],
+            rows.append([c["name"] + "".join(f" = {n}" for n in c["same_as"]), c["norm"], c["method"],
                          _f(c["achieved_norm"], ".5g"), _f(c["claimed_norm"], ".5g"), str(c["controller_order"]),
                          "yes" if c["stable"] else "NO", margin, band, f"{c['solve_time_s']:.2f}"])
         S.append(("p", "The controllers' synthesis: the achieved norm is computed from the closed loop formed again "

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .deprecation import RenamedKeyDict, renamed_fields, warn_renamed
+from .deprecation import RenamedKeyDict, renamed_fields, renamed_keywords, warn_renamed
 from .mounts.excitation import step_excitation
 from .mounts.nonlinear import MOUNT_D_NONLINEAR
 from .mounts.transient import MountTimeResponse, estimate_effective_c1, simulate
@@ -149,7 +149,8 @@ class Table1Comparison(Result):
         return plot_c1e_table(self, ax=ax, **kwargs)
 
 
-def table1_comparison(model=MOUNT_D_NONLINEAR, rise_time_s=TABLE1_RISE_TIME_S, t_end=0.6, rtol=1e-6, dt=5e-4):
+@renamed_keywords(t_end="t_end_s")
+def table1_comparison(model=MOUNT_D_NONLINEAR, rise_time_s=TABLE1_RISE_TIME_S, t_end_s=0.6, rtol=1e-6, dt=5e-4):
     """Simulate the four step cases of Table 1(a) and estimate both ``C_1e`` of each.
 
     Parameters
@@ -158,7 +159,7 @@ def table1_comparison(model=MOUNT_D_NONLINEAR, rise_time_s=TABLE1_RISE_TIME_S, t
         The mount simulated; default the nonlinear mount D.
     rise_time_s : float
         Transition time of each step (s).
-    t_end : float
+    t_end_s : float
         Length of each simulated record (s).
     rtol : float
         Relative tolerance of the nonlinear integration.
@@ -171,6 +172,6 @@ def table1_comparison(model=MOUNT_D_NONLINEAR, rise_time_s=TABLE1_RISE_TIME_S, t
     """
     rows = []
     for case in TABLE1_STEPS:
-        r = simulate(model, case.excitation(rise_time_s), t_end, dt=dt, rtol=rtol)
+        r = simulate(model, case.excitation(rise_time_s), t_end_s, dt=dt, rtol=rtol)
         rows.append(Table1Row(case, estimate_effective_c1(r, "overshoot"), estimate_effective_c1(r, "decay"), r))
     return Table1Comparison(rows, rise_time_s)

@@ -88,7 +88,7 @@ def main():
         stroke, limit = ev.peak_stroke_m[u], ev.stroke_limit_m[u]
         kind = "2-DOF" if res.generalized_plant.y_reference else "feedback"
         rows.append((res.name, red, bd, ev, shipped))
-        print(f"{res.name}  [{fname}; {kind}, {res.objective} by {res.method}; sensors "
+        print(f"{res.name}  [{fname}; {kind}, {res.norm} by {res.method}; sensors "
               f"{list(res.controller.input_labels)}; design {dt:.1f} s, evaluation {dte:.1f} s]")
         print(f"  in-band reduction {band[0]:g}-{band[1]:g} Hz       {red:6.2f} dB")
         ok = bd["gap_own_db"] <= GAP_OWN_DB

@@ -14,7 +14,7 @@ from helpers import run_cli
 
 def test_linear_step_csv_matches_library(tmp_path, capsys):
     csv = tmp_path / "r.csv"
-    rc, out, err = run_cli(capsys, "simulate", "--model", "linear", "--step", "0", "3.7", "--t-end", "0.3",
+    rc, out, err = run_cli(capsys, "simulate", "--model", "linear", "--step", "0", "3.7", "--t-end-s", "0.3",
                            "--csv", str(csv))
     assert rc == 0 and err == "" and "linear model" in out
     data = np.genfromtxt(csv, delimiter=",", names=True)
@@ -28,7 +28,8 @@ def test_linear_step_csv_matches_library(tmp_path, capsys):
 @pytest.mark.parametrize("kind", ["nonlinear", "ltv", "quasi-linear"])
 def test_model_kinds_with_png(tmp_path, capsys, kind):
     png = tmp_path / f"{kind}.png"
-    rc, out, _ = run_cli(capsys, "simulate", "--model", kind, "--step", "3.7", "0", "--t-end", "0.3", "--png", str(png))
+    rc, out, _ = run_cli(capsys, "simulate", "--model", kind, "--step", "3.7", "0", "--t-end-s", "0.3",
+                         "--png", str(png))
     assert rc == 0 and png.stat().st_size > 20_000
     assert "p_1" in out
 

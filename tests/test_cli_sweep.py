@@ -32,7 +32,7 @@ def test_optimize_shipped_spec_json_and_png(tmp_path, capsys):
     assert _within(c["frequency[z]"], 5.0, 7.0) and _within(c["frequency[roll]"], 7.0, 10.0)
     assert _within(c["tra_angle"], upper=10.0) and _within(c["static_deflection"], upper=8.0)
     # (the optimum itself depends on the starts; the requirements are what must hold)
-    assert 0.0 < out["objectives"]["decoupling[roll]"] <= 100.0
+    assert 0.0 < out["goals"]["decoupling[roll]"] <= 100.0
     assert png.stat().st_size > 10_000
     # --system-out: a complete system file with every optimised value, the hydraulic axis kept
     import activemount as am
@@ -78,7 +78,7 @@ def _write(tmp_path, text, name="spec.toml"):
 
 
 GOOD_VAR = '[[variables]]\nmount = "right"\nparameter = "stiffness.r"\nlower = 1e5\nupper = 5e5\n'
-GOOD_OBJ = '[[objectives]]\nquantity = "decoupling"\nmode = "roll"\nsense = "max"\n'
+GOOD_OBJ = '[[goals]]\nquantity = "decoupling"\nmode = "roll"\nsense = "max"\n'
 
 
 @pytest.mark.parametrize("body, match", [
@@ -92,9 +92,9 @@ GOOD_OBJ = '[[objectives]]\nquantity = "decoupling"\nmode = "roll"\nsense = "max
      '[[constraints]]\nquantity = "frequency"\nmode = "z"\nlower = 8\n', "infeasible constraint set"),
     (GOOD_VAR + GOOD_OBJ + '[optimizer]\nmethod = "newton"\n', "method"),
     (GOOD_VAR + GOOD_OBJ + 'colour = "red"\n', "unknown key 'colour'"),
-    (GOOD_VAR, "missing key 'objectives'"),
+    (GOOD_VAR, "missing key 'goals'"),
 ], ids=["bounds-reversed", "unknown-mount", "unknown-parameter", "infeasible-set", "bad-method", "unknown-key",
-        "no-objective"])
+        "no-goal"])
 def test_bad_optimisation_files_exit_2(tmp_path, capsys, body, match):
     p = _write(tmp_path, body)
     with pytest.raises(SystemExit) as exc:

@@ -61,7 +61,7 @@ def test_profile_interpolates_samples_with_continuous_rate(tmp_path):
     tt = np.linspace(0.1, 0.9, 33)
     # Cubic-spline rate, h = 5 ms: error ~ (omega h)^3 / 24 = 3.5e-5 of the 7.5e-3 m/s amplitude, inside atol and rtol.
     np.testing.assert_allclose(e.x_dot(tt), 0.4e-3 * 6 * np.pi * np.cos(6 * np.pi * tt), rtol=2e-3, atol=2e-6)
-    with pytest.raises(OutOfRangeError, match=r"t_end = 2 s lies beyond the profile's last sample \(1 s\)"):
+    with pytest.raises(OutOfRangeError, match=r"t_end_s = 2 s lies beyond the profile's last sample \(1 s\)"):
         simulate(MOUNT_D, e, 2.0)
 
 

@@ -73,7 +73,7 @@ CASES = [
     ("tabulated-2d", lambda: TabulatedElement([[1, 2]], [[1, 2]], [[1, 2]]), "'frequency_hz'"),
     ("simulate-model-text", lambda: simulate("x", step_excitation(0, 1, 0.01), 0.6), "parameter 'model' = 'x'"),
     ("simulate-excitation-text", lambda: simulate(MOUNT_D, "x", 0.6), "parameter 'excitation' = 'x'"),
-    ("simulate-t-end-text", lambda: simulate(MOUNT_D, step_excitation(0, 1, 0.01), "x"), "'t_end' = 'x'"),
+    ("simulate-t-end-text", lambda: simulate(MOUNT_D, step_excitation(0, 1, 0.01), "x"), "'t_end_s' = 'x'"),
     ("profile-empty", lambda: ProfileExcitation([], []), "at least 4 samples"),
     ("profile-two", lambda: ProfileExcitation([0, 1], [0, 1e-3]), "at least 4 samples"),
     ("sinusoid-zero-hz", lambda: sinusoid(1, 0), "'f_hz' = 0"),

@@ -32,8 +32,8 @@ CASES = [
      r"5000 designs, more than the limit of 1000"),
     ("sweep-png-keeps-too-many", ["sweep", SWEEP, "--samples", "1500000", "--no-progress", "--png", "h.png"],
      r"keeping the values of 1500000 designs .*MAX_KEPT_SAMPLES"),
-    ("simulate-t-end-1e6", ["simulate", "--step", "0", "1", "--t-end", "1e6"],
-     r"3e\+09 samples, more than the limit of 1000000 samples \(MAX_SIMULATION_SAMPLES\); shorten t_end"),
+    ("simulate-t-end-s-1e6", ["simulate", "--step", "0", "1", "--t-end-s", "1e6"],
+     r"3e\+09 samples, more than the limit of 1000000 samples \(MAX_SIMULATION_SAMPLES\); shorten t_end_s"),
     ("simulate-sine-1e6-hz", ["simulate", "--sine", "1", "1e6"], r"2\.4e\+07 samples, more than the limit"),
     ("simulate-sine-1e12-hz", ["simulate", "--sine", "1", "1e12"], r"'--sine F_HZ' = 1e\+12 Hz violates the rule"),
     ("simulate-sine-5e4-hz", ["simulate", "--sine", "1", "5e4"], r"1200001 samples, more than the limit"),
@@ -133,7 +133,7 @@ def test_chunked_frf_equals_the_frf_in_one_piece(monkeypatch, method):
 @pytest.mark.slow
 def test_hang_cases_end_within_the_bound_as_a_process(tmp_path):
     # The cases that hung before, as real processes: each ends in a few seconds with one line.
-    for argv in (["simulate", "--sine", "1", "1e6"], ["simulate", "--step", "0", "1", "--t-end", "1e6"],
+    for argv in (["simulate", "--sine", "1", "1e6"], ["simulate", "--step", "0", "1", "--t-end-s", "1e6"],
                  ["frf", SYSTEM, "--output", "x", "--points", "10000000"]):
         rc, _, err, _ = run_cli_process(argv, tmp_path, timeout=60)
         assert rc == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err

@@ -42,11 +42,11 @@ def _design(tmp_path, text, name="d.toml"):
     return name
 
 
-@pytest.mark.parametrize("objective, method", [("hinf", "auto"), ("hinf", "riccati"), ("hinf", "lmi"),
+@pytest.mark.parametrize("norm, method", [("hinf", "auto"), ("hinf", "riccati"), ("hinf", "lmi"),
                                                ("h2", "auto"), ("h2", "lmi"), ("lqg", "riccati")])
-def test_effort_only_performance_is_refused(tmp_path, monkeypatch, capsys, objective, method):
+def test_effort_only_performance_is_refused(tmp_path, monkeypatch, capsys, norm, method):
     monkeypatch.chdir(tmp_path)
-    text = EFFORT_ONLY.replace('objective = "hinf"', f'objective = "{objective}"').replace(
+    text = EFFORT_ONLY.replace('norm = "hinf"', f'norm = "{norm}"').replace(
         'method = "auto"', f'method = "{method}"')
     bad_input(capsys, tmp_path, "design", _design(tmp_path, text),
               match=r"d\.toml: \[signals\] key 'z' = \['u:u'\] holds only actuator-effort terms .*K = 0")

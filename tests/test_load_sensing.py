@@ -142,7 +142,7 @@ def test_a_design_file_measures_the_estimate(tmp_path):
     assert "load_sensor" in text
     (tmp_path / "sys.toml").write_text(text)
     (tmp_path / "d.toml").write_text(
-        'name = "lqg on the estimate"\nobjective = "lqg"\nmethod = "riccati"\nsystem = "sys.toml"\n'
+        'name = "lqg on the estimate"\nnorm = "lqg"\nmethod = "riccati"\nsystem = "sys.toml"\n'
         '[signals]\nw = ["T"]\nu = ["engine_u"]\nz = ["engine_Fr", "transmission_Fr", "u:engine_u"]\n'
         'y = ["transmission_Fr_est"]\n[weights]\nT = 100.0\nengine_Fr = 3e-3\ntransmission_Fr = 3e-3\n'
         '"u:engine_u" = 500.0\n[noise]\ntransmission_Fr_est = 1.0\n')

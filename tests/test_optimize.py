@@ -5,7 +5,7 @@ import pytest
 
 import activemount as am
 from activemount.errors import ParameterError, SolverError
-from activemount.sweep import Constraint, Objective, Quantity, StaticLoad, Variable, optimize_layout
+from activemount.sweep import Constraint, Goal, Quantity, StaticLoad, Variable, optimize_layout
 from activemount.sweep.optimize import _Problem
 from activemount.sweep.quantities import LayoutModel
 from activemount.system import Mount, MountingSystem, Powertrain
@@ -55,7 +55,7 @@ FEASIBLE_RTOL = 1e-6
 def _within(value, lower, upper):
     """``lower <= value <= upper`` up to the feasibility tolerance of each bound."""
     return lower - FEASIBLE_RTOL * max(abs(lower), 1) <= value <= upper + FEASIBLE_RTOL * max(abs(upper), 1)
-ROLL = Objective(Quantity("decoupling", "roll"), "max")
+ROLL = Goal(Quantity("decoupling", "roll"), "max")
 
 
 def test_closed_form_focal_angle_decouples_roll():
@@ -77,9 +77,9 @@ def test_optimiser_recovers_focal_angle_from_perturbed_start(method):
     res = optimize_layout(v_layout(theta + 12.0), [var], ROLL, method=method, starts=2, maxiter=100, seed=1)
     assert res.feasible
     assert res.x[0] == pytest.approx(theta, abs=1e-3)
-    # SLSQP's ftol 1e-10 on the objective normalised by its starting value (O(100 %)): the maximum, 100 %, is
+    # SLSQP's ftol 1e-10 on the goal normalised by its starting value (O(100 %)): the maximum, 100 %, is
     # reached to ~1e-8 %; 1e-6 % leaves 100x.  Near the optimum the loss is quadratic in the angle error.
-    assert res.objective_values["decoupling[roll]"] == pytest.approx(100.0, abs=1e-6)
+    assert res.goal_values["decoupling[roll]"] == pytest.approx(100.0, abs=1e-6)
     # the returned system is the optimised layout: the single-design path confirms it
     r = res.system.modes("real")
     assert r.tra_ked[r.roll_mode] == pytest.approx(100.0, abs=1e-6)
@@ -97,7 +97,7 @@ def test_optimiser_recovers_focal_height_with_frequency_constraint():
     cons = [Constraint(Quantity("frequency", "roll"), 1.0, 30.0)]
     res = optimize_layout(v_layout(theta, h=0.6 * h), [var], ROLL, cons, starts=1)
     assert res.feasible, res.violations
-    # ftol 1e-10 on an objective quadratic at its optimum (curvature O(1) in the normalised variable u)
+    # ftol 1e-10 on a goal quadratic at its optimum (curvature O(1) in the normalised variable u)
     # finds u to ~sqrt(1e-10) = 1e-5, times the range 0.29 m: 3e-6 m.  1e-5 m is 7e-5 of h = 0.143 m.
     assert res.x[0] == pytest.approx(-h, abs=1e-5)
     assert np.all(f_roll > 1.0)
@@ -122,7 +122,7 @@ def test_fd_gradient_matches_eigenvalue_sensitivity():
     s = am.load_system(REPO / "systems" / "pendulum_3mount.toml")
     var = Variable("right", "stiffness.r", 100e3, 500e3)
     model = LayoutModel(s, [var])
-    prob = _Problem(model, [Objective(Quantity("frequency", "z"))], [])
+    prob = _Problem(model, [Goal(Quantity("frequency", "z"))], [])
     u = prob.to_u(model.initial())
     q0, dQ = prob.stencil(u)
     r = s.modes("real")
@@ -143,7 +143,7 @@ def test_fd_gradient_matches_eigenvalue_sensitivity():
 def test_pareto_front_is_non_dominated_and_spans_the_anchors():
     s = am.load_system(REPO / "systems" / "pendulum_3mount.toml")
     vars_ = [Variable("torque_rod", "stiffness.q", 50e3, 500e3), Variable("torque_rod", "position.z", -0.3, 0.0)]
-    objs = [ROLL, Objective(Quantity("transmitted_force", frequency_hz=26.7), "min")]
+    objs = [ROLL, Goal(Quantity("transmitted_force", frequency_hz=26.7), "min")]
     res = optimize_layout(s, vars_, objs, starts=2, pareto_points=6)
     P = res.pareto.values
     assert len(P) >= 3
@@ -191,7 +191,7 @@ def test_unknown_mount_and_infeasible_constraint_sets():
                                        Constraint(Quantity("frequency", "z"), 8, 9)])
     with pytest.raises(ParameterError, match="infeasible constraint set.*outside the possible range 0 to 100"):
         optimize_layout(s, var, ROLL, [Constraint(Quantity("decoupling", "roll"), lower=101.0)])
-    with pytest.raises(ParameterError, match="one or two objectives"):
+    with pytest.raises(ParameterError, match="one or two goals"):
         optimize_layout(s, var, [ROLL] * 3)
 
 

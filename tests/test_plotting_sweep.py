@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from activemount.sweep.optimize import Constraint, LayoutResult, Objective
+from activemount.sweep.optimize import Constraint, Goal, LayoutResult
 from activemount.sweep.quantities import Quantity, Variable
 
 
 def _result(constraints, values, initial):
-    obj = Objective(Quantity("decoupling", mode="roll"), sense="max")
+    obj = Goal(Quantity("decoupling", mode="roll"), sense="max")
     return LayoutResult(
-        variable_names=["front.stiffness.r"], x=np.array([1.2e5]), x_initial=np.array([1e5]), objectives=[obj],
-        constraints=constraints, objective_values={"decoupling[roll]": 90.0},
+        variable_names=["front.stiffness.r"], x=np.array([1.2e5]), x_initial=np.array([1e5]), goals=[obj],
+        constraints=constraints, goal_values={"decoupling[roll]": 90.0},
         constraint_values={c.quantity.key: v for c, v in zip(constraints, values)}, feasible=True, violations=[],
         system=None, runs=[], initial_values={"decoupling[roll]": 80.0, **{
             c.quantity.key: v for c, v in zip(constraints, initial)}},
@@ -45,7 +45,7 @@ def test_one_sided_and_two_sided_requirements_shade_what_they_allow():
     # each row is in the quantity's own unit: the optimum marker sits at the value itself
     marker = next(ln for ln in defl.lines if ln.get_marker() == "D")
     assert marker.get_xdata()[0] == 6.0
-    assert "objective (max): decoupling of mode roll (%)" in rows
+    assert "goal (max): decoupling of mode roll (%)" in rows
     variables = [ax for ax in fig.axes if ax.get_title(loc="left").startswith("variables")]
     assert len(variables) == 1
     import matplotlib.pyplot as plt

@@ -228,7 +228,7 @@ def test_distinct_controllers_are_kept_apart(default_study):
     assert all(c["same_as"] == [] for c in r["controllers"])
     assert [ln["name"] for ln in r["active_control"]["lines"][2:]] == [c["name"] for c in r["controllers"]]
     w = 2j * np.pi * np.geomspace(1.0, 200.0, 50)
-    lqg = next(d for d in default_study.design_results if d.objective == "lqg")
+    lqg = next(d for d in default_study.design_results if d.norm == "lqg")
     h2d = next(d for d in default_study.design_results if d.name == "powertrain H2")
     a, b = np.asarray(lqg.controller(w)).ravel(), np.asarray(h2d.controller(w)).ravel()
     assert np.max(np.abs(a - b)) > 1e-2 * np.max(np.abs(b))  # different weights: O(1) apart, far above round-off

@@ -15,7 +15,7 @@ from activemount.io.design import load_design, run_design, weight_from_spec
 
 MSD_DESIGN = """
 name = "msd H-infinity"
-objective = "{objective}"
+norm = "{norm}"
 method = "{method}"
 band_hz = [5.0, 50.0]
 timeout_s = 60
@@ -49,14 +49,14 @@ def _write(tmp_path, text, name="d.toml"):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("objective, method", [("hinf", "riccati"), ("hinf", "lmi"), ("h2", "riccati"),
-                                               ("lqg", "riccati")])
-def test_run_design_matches_the_api(tmp_path, objective, method):
+@pytest.mark.parametrize("norm, method", [("hinf", "riccati"), ("hinf", "lmi"), ("h2", "riccati"),
+                                          ("lqg", "riccati")])
+def test_run_design_matches_the_api(tmp_path, norm, method):
     from activemount.synthesis import generalized_plant, h2, hinf, lqg
     from activemount.synthesis.examples import mass_spring_damper
 
-    res = run_design(_write(tmp_path, MSD_DESIGN.format(objective=objective, method=method)))
-    assert res.objective == objective and res.method == method and res.name == "msd H-infinity"
+    res = run_design(_write(tmp_path, MSD_DESIGN.format(norm=norm, method=method)))
+    assert res.norm == norm and res.method == method and res.name == "msd H-infinity"
     s = control.tf("s")
     gp = generalized_plant(mass_spring_damper(35.0, 200e3), w=["F_d"], u=["F_a"], z=["F_T", "u:F_a"], y=["x"],
                            weights={"F_d": 100.0, "F_T": 1e-2 / (s / (2 * np.pi * 95.5) + 1), "u:F_a": 5e-3},
@@ -65,7 +65,7 @@ def test_run_design_matches_the_api(tmp_path, objective, method):
     # the file's weights equal the API's to round-off: a Riccati route repeats its solve (the H-inf norm is refined
     # to 1e-10); an interior point moves by up to its accuracy, ~sqrt(Clarabel's 1e-8 gap) = 1e-4 (Sturm 2000)
     rel = 1e-4 if method == "lmi" else 1e-6
-    assert res.achieved_norm == pytest.approx(ref[objective]().achieved_norm, rel=rel)
+    assert res.achieved_norm == pytest.approx(ref[norm]().achieved_norm, rel=rel)
 
 
 def test_weight_spec_is_the_documented_transfer_function():
@@ -80,7 +80,7 @@ def test_weight_spec_is_the_documented_transfer_function():
 
 
 @pytest.mark.parametrize("edit, match", [
-    (("objective = \"hinf\"", "objective = \"mu\""), r"key 'objective' = 'mu' must be one of"),
+    (("norm = \"hinf\"", "norm = \"mu\""), r"key 'norm' = 'mu' must be one of"),
     (("band_hz = [5.0, 50.0]", "band_hz = [50.0, 5.0]"), r"key 'band_hz' = \[50.0, 5.0\] must be \[lo, hi\]"),
     (("timeout_s = 60", "timeout_s = 60\ncolour = 1"), r"unknown key\(s\) \['colour'\]"),
     (("[weights]", "[weights]\nv = 1.0"), r"\[signals\]/\[weights\]/\[noise\]: .*weight given for 'v'"),
@@ -108,11 +108,11 @@ def test_weight_spec_is_the_documented_transfer_function():
      r"\[weights\] key 'F_T': key 'floor' = -1 violates the rule: must be a number >= 0"),
     (("F_T = { gain = 1e-2, poles_hz = [95.5] }", "F_T = { high_pass_hz = 20.0 }"),
      r"\[weights\] key 'F_T': key 'gain' \(the high-pass weight's gain above its corner\) is required"),
-], ids=["objective", "band", "unknown_key", "stray_weight", "improper_weight", "no_gain", "empty_y",
+], ids=["norm", "band", "unknown_key", "stray_weight", "improper_weight", "no_gain", "empty_y",
         "bad_factory", "bad_options", "bad_source", "y_is_u", "y_twice", "y_unknown", "noise_not_measured",
         "hp_zeta", "hp_mixed_keys", "hp_corner", "hp_floor", "hp_no_gain"])
 def test_design_file_errors_name_file_and_key(tmp_path, edit, match):
-    text = MSD_DESIGN.format(objective="hinf", method="riccati")
+    text = MSD_DESIGN.format(norm="hinf", method="riccati")
     assert edit[0] in text
     p = _write(tmp_path, text.replace(edit[0], edit[1]))
     with pytest.raises(SystemFileError, match=match) as info:
@@ -133,7 +133,7 @@ def test_high_pass_weight_spec_is_the_documented_transfer_function():
 
 
 def test_a_measured_reference_in_a_design_file_makes_a_two_degree_of_freedom_controller(tmp_path):
-    text = MSD_DESIGN.format(objective="h2", method="riccati")
+    text = MSD_DESIGN.format(norm="h2", method="riccati")
     text = text.replace('y = ["x"]', 'y = ["F_d", "x"]').replace("x = 1e-6", "x = 1e-6\nF_d = 0.5")
     res = run_design(_write(tmp_path, text))
     assert list(res.controller.input_labels) == ["F_d", "x"] and list(res.controller.output_labels) == ["F_a"]
@@ -142,7 +142,7 @@ def test_a_measured_reference_in_a_design_file_makes_a_two_degree_of_freedom_con
 
 
 def test_system_source_resolves_the_path_relative_to_the_design_file(tmp_path):
-    text = MSD_DESIGN.format(objective="hinf", method="riccati")
+    text = MSD_DESIGN.format(norm="hinf", method="riccati")
     text = text.replace('plant = "factory"', 'plant = "system"\nsystem = "../systems/missing.toml"')
     (tmp_path / "designs").mkdir()
     p = _write(tmp_path, text, "designs/x.toml")
@@ -151,7 +151,7 @@ def test_system_source_resolves_the_path_relative_to_the_design_file(tmp_path):
 
 
 def test_cli_json_and_png(tmp_path, capsys):
-    p = _write(tmp_path, MSD_DESIGN.format(objective="hinf", method="lmi"))
+    p = _write(tmp_path, MSD_DESIGN.format(norm="hinf", method="lmi"))
     png = tmp_path / "d.png"
     assert main(["design", str(p), "--json", "--png", str(png)]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -164,7 +164,7 @@ def test_cli_json_and_png(tmp_path, capsys):
 
 
 def test_cli_text_and_bad_file(tmp_path, capsys):
-    p = _write(tmp_path, MSD_DESIGN.format(objective="h2", method="riccati"))
+    p = _write(tmp_path, MSD_DESIGN.format(norm="h2", method="riccati"))
     assert main(["design", str(p)]) == 0
     out = capsys.readouterr().out
     assert "H2, method riccati" in out and "band 5-50 Hz: reduction" in out and "worst amplification" in out
@@ -179,7 +179,7 @@ def test_cli_text_and_bad_file(tmp_path, capsys):
 def test_a_design_file_cannot_run_code(tmp_path, capsys):
     # A data file naming "module:function" must not import or call it: the command is never run.
     sentinel = tmp_path / "SENTINEL"
-    text = MSD_DESIGN.format(objective="hinf", method="riccati").replace(
+    text = MSD_DESIGN.format(norm="hinf", method="riccati").replace(
         'factory = "mass_spring_damper"', 'factory = "os:system"').replace(
         "[plant_options]\nm = 35.0\nk = 200e3", f"[plant_options]\ncommand = \"touch {sentinel}\"")
     p = _write(tmp_path, text)
@@ -197,7 +197,7 @@ def test_plant_factory_named_on_the_command_line(tmp_path, capsys, monkeypatch):
 
     # --plant-factory registers in the module's registry: a copy, restored afterwards, keeps a second run clean
     monkeypatch.setattr(design_module, "_FACTORIES", dict(design_module._FACTORIES))
-    text = MSD_DESIGN.format(objective="h2", method="riccati").replace(
+    text = MSD_DESIGN.format(norm="h2", method="riccati").replace(
         'factory = "mass_spring_damper"', 'factory = "my_msd"')
     p = _write(tmp_path, text)
     with pytest.raises(SystemExit):

@@ -119,11 +119,11 @@ def test_mismatch_between_claim_and_achieved_warns():
     r = hinf(P, 1, 1, method="riccati")
     Ks = r.generalized_plant.scale_controller(r.controller)
     with pytest.warns(NormMismatchWarning, match=r"the solver claims 2.2 but the closed loop achieves 2.73"):
-        make_result(r.generalized_plant, Ks, objective="hinf", method="riccati", claimed=2.2, solve_time_s=0.0,
+        make_result(r.generalized_plant, Ks, norm="hinf", method="riccati", claimed=2.2, solve_time_s=0.0,
                     info={})
     with warnings.catch_warnings():
         warnings.simplefilter("error", NormMismatchWarning)
-        make_result(r.generalized_plant, Ks, objective="hinf", method="riccati", claimed=r.achieved_norm * 1.005,
+        make_result(r.generalized_plant, Ks, norm="hinf", method="riccati", claimed=r.achieved_norm * 1.005,
                     solve_time_s=0.0, info={})
 
 

@@ -127,7 +127,7 @@ def test_lsoda_step_budget_exhausted_is_a_solver_error(monkeypatch):
 @pytest.mark.parametrize("call, match", [
     (lambda: simulate("mount", step_excitation(0, 1, 0.01), 0.1), r"'model' = 'mount' .*HydraulicMount"),
     (lambda: simulate(MOUNT_D, 1.0, 0.1), r"'excitation' = 1.0 .*Excitation"),
-    (lambda: simulate(MOUNT_D, step_excitation(0, 1, 0.01), -1.0), r"'t_end' = -1 .*positive"),
+    (lambda: simulate(MOUNT_D, step_excitation(0, 1, 0.01), -1.0), r"'t_end_s' = -1 .*positive"),
     (lambda: simulate(MOUNT_D_NONLINEAR, step_excitation(0, 1, 0.01), 0.1, method="RK45"), r"'method' = 'RK45'"),
     (lambda: simulate(MOUNT_D_NONLINEAR, step_excitation(0, 1, 0.01), 0.1, jacobian="exact"),
      r"'jacobian' = 'exact' .*'analytic', 'finite-difference'"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 
@@ -28,7 +29,9 @@ def add_parser(sub):
     ex.add_argument("--profile", metavar="CSV", help="profile CSV (time_s,displacement_mm) or 'realistic'")
     p.add_argument("--rise-time-s", type=float, default=0.01, help="step transition time, s (default 0.01)")
     p.add_argument("--mean-mm", type=float, default=0.0, help="mean displacement of the sinusoid, mm")
-    p.add_argument("--t-end", type=float, default=None, help="end time, s (default 0.6 s, or the profile's end)")
+    p.add_argument("--t-end-s", type=float, default=None, help="end time, s (default 0.6 s, or the profile's end)")
+    # former name of --t-end-s, accepted with a deprecation warning and not listed
+    p.add_argument("--t-end", dest="t_end_deprecated", type=float, default=None, help=argparse.SUPPRESS)
     p.add_argument("--dt", type=float, default=None, help="output sampling interval, s")
     p.add_argument("--rtol", type=float, default=1e-5, help="relative tolerance (nonlinear model)")
     p.add_argument("--png", metavar="FILE", help="write x, F_T, p_1, p_2 plot to FILE")
@@ -51,6 +54,14 @@ def _model(args, x0):
         return LTVHydraulicMount.from_nonlinear(nl, x_m=x0)
     c1e = None if args.c1e is None else check("--c1e", args.c1e, positive=True)
     return nl.quasi_linear(x_m=x0, C_1e=c1e, fixed_decoupler=not linear.free_decoupler)
+
+
+def _t_end_s(args):
+    """``--t-end-s``, or its former name ``--t-end`` (deprecated); both given is an error."""
+    from ..deprecation import take_renamed
+
+    given = {k: v for k, v in (("--t-end", args.t_end_deprecated), ("--t-end-s", args.t_end_s)) if v is not None}
+    return take_renamed(given, {"--t-end": "--t-end-s"}, "activemount simulate", what="option").get("--t-end-s")
 
 
 def run(args):
@@ -76,10 +87,10 @@ def run(args):
         from ..io.profile import read_profile, realistic_profile
 
         exc = realistic_profile() if args.profile == "realistic" else read_profile(args.profile)
-    t_end = args.t_end
+    t_end = _t_end_s(args)
     if t_end is None:
         t_end = exc.t_last if hasattr(exc, "t_last") else 0.6
-    t_end = check("--t-end", t_end, positive=True)
+    t_end = check("--t-end-s", t_end, positive=True)
     if args.dt is not None:
         check("--dt", args.dt, positive=True, upper=t_end)
     model = _model(args, exc.x0)

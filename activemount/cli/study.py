@@ -81,7 +81,7 @@ def run(args):
         # results.json holds null for a non-finite norm (e.g. an unstable closed loop)
         norm = "-" if ctl["achieved_norm"] is None else f"{ctl['achieved_norm']:.4g}"
         same = "".join(f" (= {n})" for n in ctl["same_as"])
-        w(f"  {ctl['name']}{same}: {ctl['objective']} ({ctl['method']}), achieved norm {norm}, "
+        w(f"  {ctl['name']}{same}: {ctl['norm']} ({ctl['method']}), achieved norm {norm}, "
           f"{'stable' if ctl['stable'] else 'UNSTABLE'}\n")
     a = r["active_control"]
     if a is not None:

@@ -27,7 +27,7 @@ def add_parser(sub):
                        description="Run an optimisation file (TOML, see activemount.io.specs): mount rates, "
                        "positions and angles within bounds against decoupling, frequency-band, TRA, "
                        "transmitted-force and static-deflection requirements (SLSQP multi-start and/or "
-                       "differential evolution); the Pareto front for two objectives.  Exit status 1 "
+                       "differential evolution); the Pareto front for two goals.  Exit status 1 "
                        "when no feasible layout is found (the violated constraints are printed).")
     p.add_argument("file", metavar="OPTIMISATION.toml")
     p.add_argument("--method", choices=("multistart", "global", "both"), help="overrides the file")

@@ -3,7 +3,7 @@
 Schema (paths relative to the design file)::
 
     name = "SDOF active mount, H-infinity"      # optional, default: file stem
-    objective = "hinf"                          # "hinf" | "h2" | "lqg"
+    norm = "hinf"                               # "hinf" | "h2" | "lqg" (formerly key 'objective')
     method = "auto"                             # "riccati" | "lmi" | "auto" (lqg: riccati)
     band_hz = [5.0, 50.0]                       # design band of the evaluation
     timeout_s = 60.0                            # optional bound of the whole design (every solver call)
@@ -54,6 +54,7 @@ from pathlib import Path
 import control
 import numpy as np
 
+from ..deprecation import deprecated_alias, moved_getattr, renamed_fields, take_renamed
 from ..errors import ActiveMountError, ParameterError, SolverError, SynthesisError, SystemFileError
 from ..synthesis.plant import generalized_plant
 from ..synthesis.riccati import DEFAULT_TIMEOUT_S, MAX_TIMEOUT_S, time_budget
@@ -63,7 +64,7 @@ from .files import as_path, read_toml
 from .system import load_system
 
 __all__ = [
-    "OBJECTIVES",
+    "NORMS",
     "PLANT_FACTORY_ENTRY_POINTS",
     "PLANT_SOURCES",
     "Design",
@@ -75,9 +76,12 @@ __all__ = [
     "weight_from_spec",
 ]
 
-#: Objectives of a design file.
-OBJECTIVES = ("hinf", "h2", "lqg")
-_TOP_KEYS = {"name", "objective", "method", "band_hz", "timeout_s", "plant", "system", "factory",
+#: Key ``norm`` of a design file, the closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or ``"lqg"``
+#: (the H2 norm of the LQG cost).  Formerly ``OBJECTIVES`` (a deprecated name now).
+NORMS = ("hinf", "h2", "lqg")
+#: Former keys of a design file, still read with a DeprecationWarning naming the file: old -> new.
+_RENAMED_KEYS = {"objective": "norm"}
+_TOP_KEYS = {"name", "norm", "method", "band_hz", "timeout_s", "plant", "system", "factory",
              "plant_options", "signals", "weights", "noise", "options"}
 _OPTION_KEYS = {"routine", "solver", "scaling", "rel_tol", "backoff"}
 _WEIGHT_KEYS = {"gain", "zeros_hz", "poles_hz", "zero_pairs", "pole_pairs"}
@@ -353,6 +357,7 @@ def _names(value, where, key):
     return value
 
 
+@renamed_fields(objective="norm")
 @dataclass
 class Design:
     """A parsed and validated design file (see the module docstring)."""
@@ -361,8 +366,9 @@ class Design:
     """The design file."""
     name: str
     """Name of the design (key ``name``, default the file stem)."""
-    objective: str
-    """``"hinf"``, ``"h2"`` or ``"lqg"`` (:data:`OBJECTIVES`)."""
+    norm: str
+    """The closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or ``"lqg"`` (the H2 norm of the LQG
+    cost); :data:`NORMS`.  Formerly ``objective`` (a deprecated alias now)."""
     method: str
     """Synthesis route: ``"riccati"``, ``"lmi"`` or ``"auto"``."""
     band_hz: tuple
@@ -388,6 +394,9 @@ class Design:
     """Solver options (table ``[options]``: ``routine``, ``solver``, ``scaling``, ``rel_tol``, ``backoff``)."""
     _system: object = field(default=None, repr=False, compare=False)
     """The loaded system of a ``plant = "system"`` design (cached by :meth:`system`)."""
+
+    # activemount.study (being moved) still reads the former name, without a warning
+    objective = deprecated_alias("objective", "norm", "Design", quiet_in=("activemount.study",))
 
     def system(self):
         """The :class:`~activemount.system.MountingSystem` of a ``plant = "system"`` design, loaded once.
@@ -468,9 +477,9 @@ class Design:
             opts = dict(self.options)
             opts.pop("scaling", None)
             try:
-                if self.objective == "lqg":
+                if self.norm == "lqg":
                     res = lqg(gp, **common)
-                elif self.objective == "h2":
+                elif self.norm == "h2":
                     opts.pop("routine", None)
                     opts.pop("rel_tol", None)
                     res = h2(gp, method=self.method, **common, **opts)
@@ -509,24 +518,25 @@ def load_design(path):
     path = as_path(path, "load_design", "design file")
     spec = read_toml(path, what="design file")
     where = str(path)
+    spec = take_renamed(spec, _RENAMED_KEYS, where, what="key", error=SystemFileError)
     unknown = set(spec) - _TOP_KEYS
     if unknown:
         raise SystemFileError(f"{where}: unknown key(s) {sorted(unknown)}; allowed {sorted(_TOP_KEYS)}")
     name = spec.get("name", path.stem)
     if not isinstance(name, str):
         raise SystemFileError(f"{where}: key 'name' must be text, got {name!r}")
-    for key in ("objective", "method", "plant"):
+    for key in ("norm", "method", "plant"):
         if key in spec and not isinstance(spec[key], str):
             raise SystemFileError(f"{where}: key '{key}' = {spec[key]!r:.60} must be text")
-    objective = spec.get("objective", "hinf")
-    if objective not in OBJECTIVES:
-        raise SystemFileError(f"{where}: key 'objective' = {objective!r} must be one of {list(OBJECTIVES)}")
+    norm = spec.get("norm", "hinf")
+    if norm not in NORMS:
+        raise SystemFileError(f"{where}: key 'norm' = {norm!r} must be one of {list(NORMS)}")
     method = spec.get("method", "auto")
     if method not in ("riccati", "lmi", "auto"):
         raise SystemFileError(f"{where}: key 'method' = {method!r} must be one of ['riccati', 'lmi', 'auto']")
-    if objective == "lqg" and method == "lmi":
-        raise SystemFileError(f"{where}: key 'method' = 'lmi' is not available for objective 'lqg' "
-                              "(use objective = 'h2' for the LMI route to the same optimum)")
+    if norm == "lqg" and method == "lmi":
+        raise SystemFileError(f"{where}: key 'method' = 'lmi' is not available for norm 'lqg' "
+                              "(use norm = 'h2' for the LMI route to the same optimum)")
     band = spec.get("band_hz", [5.0, 50.0])
     if (not isinstance(band, list) or len(band) != 2 or not all(isinstance(b, (int, float)) and not
                                                                  isinstance(b, bool) for b in band)
@@ -594,7 +604,7 @@ def load_design(path):
     if not isinstance(opts, dict) or set(opts) - _OPTION_KEYS:
         bad = sorted(set(opts) - _OPTION_KEYS) if isinstance(opts, dict) else opts
         raise SystemFileError(f"{where}: [options] has unknown key(s) {bad}; allowed {sorted(_OPTION_KEYS)}")
-    return Design(path=path, name=name, objective=objective, method=method, band_hz=(float(band[0]), float(band[1])),
+    return Design(path=path, name=name, norm=norm, method=method, band_hz=(float(band[0]), float(band[1])),
                   timeout_s=float(timeout), plant_source=source, system_path=system_path, plant_options=popts,
                   factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts))
 
@@ -612,3 +622,7 @@ def run_design(path):
     DesignResult
     """
     return load_design(path).run()
+
+
+#: Former names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
+__getattr__ = moved_getattr(__name__)

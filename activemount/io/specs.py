@@ -25,7 +25,7 @@ Common keys::
 
 Optimisation (``activemount optimize``)::
 
-    [[objectives]]                                 # one, or two for a Pareto front
+    [[goals]]                                      # one, or two for a Pareto front (formerly [[objectives]])
     quantity = "decoupling"
     mode = "roll"
     sense = "max"                                  # "min", "max" or "target" (with target = ...)
@@ -68,8 +68,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..deprecation import renamed_fields, take_renamed
 from ..errors import SystemFileError
-from ..sweep.optimize import Constraint, Objective, check_constraint_set
+from ..sweep.optimize import Constraint, Goal, check_constraint_set
 from ..sweep.quantities import Quantity, StaticLoad, Variable
 from ..sweep.robust import Tolerances
 from ..system.support import require_supported
@@ -135,6 +136,7 @@ def _constraints(data, src, key):
     return out
 
 
+@renamed_fields(objectives="goals")
 @dataclass
 class OptimizationSpec:
     """A parsed optimisation file (``activemount optimize``; format in the module docstring)."""
@@ -152,8 +154,9 @@ class OptimizationSpec:
     variables: list
     """The :class:`~activemount.sweep.quantities.Variable` of each ``[[variables]]`` table, bounds in the
     parameter's unit (N/m, N s/m, m, deg)."""
-    objectives: list
-    """One or two :class:`~activemount.sweep.optimize.Objective` (two: a Pareto front)."""
+    goals: list
+    """One or two :class:`~activemount.sweep.optimize.Goal` of ``[[goals]]`` tables (two: a Pareto front); formerly
+    ``objectives``."""
     constraints: list
     """The :class:`~activemount.sweep.optimize.Constraint` of each ``[[constraints]]`` table."""
     optimizer: dict = field(default_factory=dict)
@@ -175,7 +178,7 @@ class OptimizationSpec:
 
         opts = dict(self.optimizer)
         opts.update({k: v for k, v in overrides.items() if v is not None})
-        return wrap_errors(str(self.path), "optimizer", optimize_layout, self.system, self.variables, self.objectives,
+        return wrap_errors(str(self.path), "optimizer", optimize_layout, self.system, self.variables, self.goals,
                      self.constraints, kind=self.modes, static=self.static, f_hz=self.f_hz, **opts)
 
 
@@ -203,20 +206,21 @@ def load_optimization_spec(path):
     path = as_path(path, "load_optimization_spec", "specification file")
     src = str(path)
     data = read_toml(path, what="specification file")
-    take_keys(data, src, required=("system", "variables", "objectives"),
-              optional=_COMMON + ("variables", "objectives", "constraints", "optimizer"))
+    # the former key [[objectives]] is still read, with a DeprecationWarning naming the file
+    data = take_renamed(data, {"objectives": "goals"}, src, what="key", error=SystemFileError)
+    take_keys(data, src, required=("system", "variables", "goals"),
+              optional=_COMMON + ("variables", "goals", "constraints", "optimizer"))
     system, modes, f_hz, static, variables = _common(data, src, path)
     if not variables:
         raise SystemFileError(f"{src}: key 'variables': at least one [[variables]] table is required")
-    objectives = []
-    for i, t in enumerate(_table_list(data, "objectives", src, required=True)):
-        k = f"objectives[{i}]"
+    goals = []
+    for i, t in enumerate(_table_list(data, "goals", src, required=True)):
+        k = f"goals[{i}]"
         q = _quantity(t, src, k, extra=("sense", "target", "scale"))
-        objectives.append(wrap_errors(src, k, Objective, quantity=q, sense=t.get("sense", "min"),
-                                      target=t.get("target"),
-                                scale=t.get("scale")))
-    if len(objectives) > 2:
-        raise SystemFileError(f"{src}: key 'objectives': one or two objectives, got {len(objectives)}")
+        goals.append(wrap_errors(src, k, Goal, quantity=q, sense=t.get("sense", "min"), target=t.get("target"),
+                                 scale=t.get("scale")))
+    if len(goals) > 2:
+        raise SystemFileError(f"{src}: key 'goals': one or two goals, got {len(goals)}")
     constraints = _constraints(data, src, "constraints")
     opt = data.get("optimizer", {})
     if not isinstance(opt, dict):
@@ -228,7 +232,7 @@ def load_optimization_spec(path):
 
     wrap_errors(src, "variables", LayoutModel, system, variables, kind=modes, static=static, f_hz=f_hz)
     return OptimizationSpec(path=path, system=system, modes=modes, f_hz=f_hz, static=static, variables=variables,
-                            objectives=objectives, constraints=constraints, optimizer=opt)
+                            goals=goals, constraints=constraints, optimizer=opt)
 
 
 @dataclass

@@ -120,7 +120,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..deprecation import renamed_fields, take_renamed
+from ..deprecation import deprecated_alias, renamed_fields, take_renamed
 from ..errors import ParameterError
 from ..validation import check, checked_replace
 from .elements import ELEMENT_INPUTS, ELEMENT_OUTPUT, Element, _ret, as_f_hz
@@ -283,9 +283,9 @@ class ActiveElement(Element):
         """The actuator's force limit in N, ``None`` when unlimited."""
         return self.actuator.force_limit_n
 
-    # Former name of force_limit_n.  It becomes deprecated_alias("peak_force_n", "force_limit_n", ...) when
-    # activemount/active_input.py (being moved on main) reads force_limit_n; until then it reads quietly.
-    peak_force_n = property(lambda self: self.force_limit_n, doc="Former name of :attr:`force_limit_n`.")
+    # Former name of force_limit_n; activemount.active_input (being moved) still reads it, without a warning.
+    peak_force_n = deprecated_alias("peak_force_n", "force_limit_n", "ActiveElement",
+                                    quiet_in=("activemount.active_input",))
 
     def actuator_force_coefficients(self, f_hz):
         """Coefficients of the actuator force ``F_A = c_x x_A + c_p p`` in the monitored signals.

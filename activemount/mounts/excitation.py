@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.interpolate
 
-from ..deprecation import moved_getattr
+from ..deprecation import moved_getattr, renamed_keywords
 from ..errors import OutOfRangeError, ParameterError, ShapeError
 from ..validation import check, check_plausible
 
@@ -69,9 +69,10 @@ class Excitation:
         """Initial displacement ``x(0)`` in m (the model starts at rest there)."""
         return self._xv(0.0)[0]
 
-    def check_time(self, t_end):
-        """Raise :class:`OutOfRangeError` when ``t_end`` (s) lies beyond the excitation's data."""
-        return t_end
+    @renamed_keywords(t_end="t_end_s")
+    def check_time(self, t_end_s):
+        """Raise :class:`OutOfRangeError` when ``t_end_s`` (s) lies beyond the excitation's data."""
+        return t_end_s
 
     @property
     def suggested_dt_s(self):
@@ -229,11 +230,12 @@ class ProfileExcitation(Excitation):
         """Time of the last sample in s."""
         return self._breaks[-1]
 
-    def check_time(self, t_end):
-        if t_end > self.t_last * (1 + 1e-12):
-            raise OutOfRangeError(f"{self.name}: t_end = {t_end:g} s lies beyond the profile's last sample "
-                                  f"({self.t_last:g} s); shorten t_end or extend the profile")
-        return t_end
+    @renamed_keywords(t_end="t_end_s")
+    def check_time(self, t_end_s):
+        if t_end_s > self.t_last * (1 + 1e-12):
+            raise OutOfRangeError(f"{self.name}: t_end_s = {t_end_s:g} s lies beyond the profile's last sample "
+                                  f"({self.t_last:g} s); shorten t_end_s or extend the profile")
+        return t_end_s
 
     def _xv(self, t):
         br = self._breaks

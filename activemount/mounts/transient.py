@@ -33,7 +33,7 @@ import scipy.integrate
 import scipy.optimize
 import scipy.signal
 
-from ..deprecation import moved_getattr
+from ..deprecation import moved_getattr, renamed_keywords
 from ..errors import ParameterError, SolverError
 from ..results import Result, json_safe
 from ..validation import check, check_choice, check_size
@@ -57,7 +57,7 @@ STIFF_METHODS = ("LSODA", "Radau", "BDF")
 #: Jacobian sources accepted for the nonlinear model's stiff solver.
 JACOBIANS = ("analytic", "finite-difference")
 
-#: Most output samples of one simulation (``t_end / dt + 1``): the arrays of a nonlinear response hold
+#: Most output samples of one simulation (``t_end_s / dt + 1``): the arrays of a nonlinear response hold
 #: about 20 values per sample and the outputs are evaluated sample by sample, so 1e6 samples are about
 #: 160 MB and some tens of seconds; a longer record is simulated in pieces (or with a coarser ``dt``).
 MAX_SIMULATION_SAMPLES = 1_000_000
@@ -123,7 +123,8 @@ def _kind(model):
                          "LTVHydraulicMount or NonlinearHydraulicMount")
 
 
-def simulate(model, excitation, t_end, *, dt=None, rtol=1e-5, atol=None, method="LSODA", jacobian="analytic",
+@renamed_keywords(t_end="t_end_s")
+def simulate(model, excitation, t_end_s, *, dt=None, rtol=1e-5, atol=None, method="LSODA", jacobian="analytic",
              name=None):
     """Simulate a mount model under a displacement excitation, from rest at ``x(0)``.
 
@@ -133,7 +134,7 @@ def simulate(model, excitation, t_end, *, dt=None, rtol=1e-5, atol=None, method=
         Linear (quasi-linear), linear time-varying or nonlinear model.
     excitation : Excitation
         Top displacement ``x(t)`` (see :mod:`activemount.mounts.excitation`).
-    t_end : float
+    t_end_s : float
         End time in s (> 0).
     dt : float, optional
         Output sampling interval in s; default the excitation's
@@ -171,7 +172,7 @@ def simulate(model, excitation, t_end, *, dt=None, rtol=1e-5, atol=None, method=
     if not isinstance(excitation, Excitation):
         raise ParameterError(f"simulate: parameter 'excitation' = {excitation!r} violates the rule: must be an "
                              "Excitation (step_excitation, sinusoid, read_profile)")
-    t_end = check("t_end", t_end, shape=(), positive=True, where="simulate")
+    t_end = check("t_end_s", t_end_s, shape=(), positive=True, where="simulate")
     excitation.check_time(t_end)
     dt = check("dt", excitation.suggested_dt_s if dt is None else dt, shape=(), positive=True, upper=t_end,
                where="simulate")
@@ -184,7 +185,7 @@ def simulate(model, excitation, t_end, *, dt=None, rtol=1e-5, atol=None, method=
     n_est = round(ratio) + 1 if ratio < 1e15 else ratio  # the count below, without rounding a huge float
     check_size(f"simulate: {t_end:g} s at dt = {dt:.3g} s", n_est, MAX_SIMULATION_SAMPLES, unit="samples",
                limit_name="MAX_SIMULATION_SAMPLES",
-               hint="shorten t_end (--t-end), give a larger dt (--dt), or, for a step, a longer rise time "
+               hint="shorten t_end_s (--t-end-s), give a larger dt (--dt), or, for a step, a longer rise time "
                     "(the default dt resolves the excitation: rise time / 30, 40 samples per period)")
     n = round(t_end / dt) + 1
     t = np.linspace(0.0, t_end, n)
@@ -377,7 +378,7 @@ def estimate_effective_c1(response, part="overshoot", *, base=None, signal="F_T"
     check_choice("part", part, ("overshoot", "decay"), where=where)
     if not isinstance(response, MountTimeResponse) or not isinstance(response.excitation, StepExcitation):
         raise ParameterError(f"{where}: parameter 'response' violates the rule: must be a MountTimeResponse of "
-                             "a step excitation (simulate(model, step_excitation(...), t_end))")
+                             "a step excitation (simulate(model, step_excitation(...), t_end_s))")
     check_choice("signal", signal, ("F_T", "p_1"), where=where)
     base = _default_base(response) if base is None else base
     if not isinstance(base, HydraulicMount):
@@ -485,7 +486,8 @@ class TransientComparison(Result):
         return plot_transients(self.responses, labels=self.labels, **kwargs)
 
 
-def compare_models(models, excitation, t_end, labels=None, **kwargs):
+@renamed_keywords(t_end="t_end_s")
+def compare_models(models, excitation, t_end_s, labels=None, **kwargs):
     """Simulate several models under one excitation (same call, same grid).
 
     Parameters
@@ -494,7 +496,7 @@ def compare_models(models, excitation, t_end, labels=None, **kwargs):
         Mount models (linear, quasi-linear, LTV or nonlinear), or a dict ``label -> model``.
     excitation : Excitation
         Displacement excitation of the top (m).
-    t_end : float
+    t_end_s : float
         End time, s.
     labels : sequence of str, optional
         Legend labels (default: the models' class names, or the dict's keys).
@@ -508,7 +510,7 @@ def compare_models(models, excitation, t_end, labels=None, **kwargs):
     if isinstance(models, dict):
         labels, models = list(models), list(models.values())
     labels = list(labels) if labels is not None else [type(m).__name__ for m in models]
-    return TransientComparison([simulate(m, excitation, t_end, **kwargs) for m in models], labels)
+    return TransientComparison([simulate(m, excitation, t_end_s, **kwargs) for m in models], labels)
 
 
 #: Names that moved out of this module (activemount.deprecation.MOVED_NAMES) resolve with a warning.

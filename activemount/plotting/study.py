@@ -100,7 +100,7 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
     for k, (d, ev) in enumerate(zip(designs, evaluations)):
         H = ev.closed_loop[:, 0, :]
         ax.plot(fb, 10 * np.log10(np.sum(np.abs(H) ** 2, axis=0)), **_style(k),
-                label=labels[k] if labels else f"{d.name} ({d.objective}, {d.method})")
+                label=labels[k] if labels else f"{d.name} ({d.norm}, {d.method})")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(f"sum of |F_T|^2 over all mounts\n(dB re 1 N^2), T = {torque_nm:g} N m")
     ax.grid(True, alpha=0.3)

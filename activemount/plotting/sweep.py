@@ -10,12 +10,12 @@ __all__ = ["plot_pareto", "plot_layout_result", "plot_sweep_histograms"]
 
 
 def plot_pareto(front, ax=None):
-    """Pareto front of two objectives (their own units), feasible points filled.
+    """Pareto front of two goals (their own units), feasible points filled.
 
     Parameters
     ----------
     front : ParetoFront
-        ``values`` of shape ``(n_points, 2)`` and the two objectives.
+        ``values`` of shape ``(n_points, 2)`` and the two goals.
     ax : matplotlib.axes.Axes, optional
         Axes to draw in; a new figure when ``None``.
 
@@ -31,7 +31,7 @@ def plot_pareto(front, ax=None):
     ax.scatter(V[feas, 0], V[feas, 1], color="C0", zorder=2, label="feasible")
     if (~feas).any():
         ax.scatter(V[~feas, 0], V[~feas, 1], facecolors="none", edgecolors="C3", zorder=2, label="infeasible")
-    o1, o2 = front.objectives
+    o1, o2 = front.goals
     ax.set_xlabel(f"{o1.quantity.label} ({o1.quantity.unit}) [{o1.sense}]")
     ax.set_ylabel(f"{o2.quantity.label} ({o2.quantity.unit}) [{o2.sense}]")
     ax.set_title(f"Pareto front ({len(V)} non-dominated layouts)", fontsize=10)
@@ -65,14 +65,14 @@ def _requirement_row(ax, q, lo, hi, a, b, sense=None):
     ax.set_yticks([])
     ax.tick_params(axis="x", labelsize=7)
     ax.grid(True, axis="x", alpha=0.3)
-    what = f"objective ({sense}): " if sense else ""
+    what = f"goal ({sense}): " if sense else ""
     ax.set_title(f"{what}{q.label}{f' ({q.unit})' if q.unit else ''}", fontsize=8, loc="left")
 
 
 def plot_layout_result(result, ax=None):
     """The Pareto front when there is one; else each quantity against its requirement, and the variables.
 
-    Left: one row per objective and constraint in the quantity's own unit,
+    Left: one row per goal and constraint in the quantity's own unit,
     the allowed range shaded (a one-sided requirement up to the axis edge),
     the initial and the optimum value.  Right: each variable's initial and
     optimum value within its bounds.
@@ -90,9 +90,9 @@ def plot_layout_result(result, ax=None):
     """
     if result.pareto is not None:
         return plot_pareto(result.pareto, ax=ax)
-    items = [(o.quantity, None, None, o.sense) for o in result.objectives] + \
+    items = [(o.quantity, None, None, o.sense) for o in result.goals] + \
         [(c.quantity, c.lower, c.upper, None) for c in result.constraints]
-    values = {**result.objective_values, **result.constraint_values}
+    values = {**result.goal_values, **result.constraint_values}
     n = len(items)
     variables = list(getattr(result, "variables", []) or [])
     if ax is not None:

@@ -10,7 +10,7 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".batch": ["BatchDesigns", "BatchFRF", "BatchModes", "assemble_batch", "designs_from_system", "frf_batch",
                "make_designs", "modes_batch", "rotation_matrices", "static_deflection_batch"],
     ".quantities": ["LayoutModel", "Quantity", "StaticLoad", "Variable"],
-    ".optimize": ["Constraint", "LayoutResult", "Objective", "ParetoFront", "check_constraint_set",
+    ".optimize": ["Constraint", "Goal", "LayoutResult", "ParetoFront", "check_constraint_set",
                   "optimize_layout"],
     ".robust": ["SweepResult", "Tolerances", "default_quantities", "monte_carlo", "sweep_layouts"],
     ".tracking": ["ModeReference", "ModeTracking", "assign_modes", "mass_mac"],

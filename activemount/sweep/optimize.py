@@ -1,6 +1,6 @@
 """Mount-layout optimisation: rates, positions and angles against system requirements.
 
-:func:`optimize_layout` minimises (or maximises) one or two objectives of a
+:func:`optimize_layout` minimises (or maximises) one or two goals of a
 :class:`~activemount.system.MountingSystem` over chosen mount parameters
 within bounds, subject to requirement constraints (KED decoupling, frequency
 bands, TRA alignment, transmitted force at the idle firing frequency, static
@@ -13,11 +13,11 @@ deflection).  Everything is evaluated with the batched engine:
 * local method: SLSQP (``scipy.optimize.minimize``) from several starts (the
   given layout and a Latin hypercube), best feasible result kept;
 * global method: ``scipy.optimize.differential_evolution`` on a penalised
-  objective, whole populations evaluated in one batched call
+  goal, whole populations evaluated in one batched call
   (``vectorized=True``), then polished by SLSQP with the true constraints;
-* two objectives: the Pareto front by the epsilon-constraint method
+* two goals: the Pareto front by the epsilon-constraint method
   (minimise the first subject to the second below a level, for levels between
-  the two single-objective optima), dominated points removed.
+  the two single-goal optima), dominated points removed.
 
 The search judges the constraints with the batched engine (constant element
 rates, the file's ``modes``).  ``activemount study`` judges the same
@@ -47,14 +47,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.optimize
 
-from ..deprecation import warn_renamed
+from ..deprecation import RenamedKeyDict, moved_getattr, renamed_fields, renamed_keywords, warn_renamed
 from ..errors import ActiveMountError, ParameterError, SolverError
 from ..results import Result, json_safe
 from ..validation import check, check_choice
 from .batch import single_threaded_blas
 from .quantities import LayoutModel, Quantity, StaticLoad, Variable
 
-__all__ = ["Objective", "Constraint", "LayoutResult", "ParetoFront", "optimize_layout", "check_constraint_set",
+__all__ = ["Goal", "Constraint", "LayoutResult", "ParetoFront", "optimize_layout", "check_constraint_set",
            "study_basis_checks", "FEASIBILITY_TOL", "VERIFY_ROUNDS", "VERIFY_MARGIN"]
 
 #: Tolerance on normalised constraint values for a point to count as feasible.
@@ -68,8 +68,8 @@ VERIFY_MARGIN = 1e-4
 
 
 @dataclass(frozen=True)
-class Objective:
-    """An objective: minimise, maximise, or bring a quantity to a target."""
+class Goal:
+    """A goal of the layout optimiser: minimise, maximise, or bring a quantity to a target (formerly ``Objective``)."""
 
     quantity: Quantity
     """What to optimise."""
@@ -82,16 +82,16 @@ class Objective:
 
     def __post_init__(self):
         if not isinstance(self.quantity, Quantity):
-            raise ParameterError(f"Objective: parameter 'quantity' must be a Quantity, got {self.quantity!r}")
-        check_choice("sense", self.sense, ("min", "max", "target"), where=f"objective {self.quantity.key}")
+            raise ParameterError(f"Goal: parameter 'quantity' must be a Quantity, got {self.quantity!r}")
+        check_choice("sense", self.sense, ("min", "max", "target"), where=f"goal {self.quantity.key}")
         if self.sense == "target":
             object.__setattr__(self, "target", check("target", self.target, shape=(),
-                                                     where=f"objective {self.quantity.key}"))
+                                                     where=f"goal {self.quantity.key}"))
         elif self.target is not None:
-            raise ParameterError(f"objective {self.quantity.key}: parameter 'target' is only for sense = 'target'")
+            raise ParameterError(f"goal {self.quantity.key}: parameter 'target' is only for sense = 'target'")
         if self.scale is not None:
             object.__setattr__(self, "scale", check("scale", self.scale, shape=(), positive=True,
-                                                    where=f"objective {self.quantity.key}"))
+                                                    where=f"goal {self.quantity.key}"))
 
     @property
     def label(self):
@@ -185,13 +185,13 @@ def check_constraint_set(constraints):
 
 # ----------------------------------------------------------------------------- evaluation
 class _Problem:
-    """Normalised problem: u in [0, 1]^n, objective values and constraint functions g(u) >= 0."""
+    """Normalised problem: u in [0, 1]^n, goal values and constraint functions g(u) >= 0."""
 
-    def __init__(self, model, objectives, constraints, fd_step=1e-6):
+    def __init__(self, model, goals, constraints, fd_step=1e-6):
         self.model = model
-        self.objectives = list(objectives)
+        self.goals = list(goals)
         self.constraints = list(constraints)
-        self.quantities = [o.quantity for o in self.objectives] + [c.quantity for c in self.constraints]
+        self.quantities = [o.quantity for o in self.goals] + [c.quantity for c in self.constraints]
         self.lo, self.hi = model.lower, model.upper
         self.h = fd_step
         self.n_designs = 0
@@ -200,13 +200,13 @@ class _Problem:
         x0 = np.clip(model.initial(), self.lo, self.hi)
         q0 = self.quantities_at(self.to_x(self.to_u(x0))[None])[0]
         self.obj_scale = []
-        for o, v in zip(self.objectives, q0[:len(self.objectives)]):
+        for o, v in zip(self.goals, q0[:len(self.goals)]):
             s = o.scale or (abs(o.target) if o.sense == "target" and o.target else abs(v))
             self.obj_scale.append(s if np.isfinite(s) and s > 0 else 1.0)
         # Constraint rows: (index into quantities, sign, bound, scale) for g = sign (q - bound) / scale >= 0.
         self.rows = []
         for j, c in enumerate(self.constraints):
-            qi = len(self.objectives) + j
+            qi = len(self.goals) + j
             for bound, sign in ((c.lower, 1.0), (c.upper, -1.0)):
                 if bound is not None:
                     self.rows.append((qi, sign, bound, max(abs(bound), 1e-12) if bound else 1.0, j))
@@ -222,8 +222,8 @@ class _Problem:
         return self.model.evaluate(X, self.quantities)
 
     def obj_from_q(self, Q, which):
-        """Normalised objective ``which`` from quantity values (..., n_q)."""
-        o = self.objectives[which]
+        """Normalised goal ``which`` from quantity values (..., n_q)."""
+        o = self.goals[which]
         v = Q[..., which] / self.obj_scale[which]
         if o.sense == "min":
             return v
@@ -269,12 +269,12 @@ class _Problem:
         self._cache_key, self._cache = key, (q0, dQ)
         return q0, dQ
 
-    # scalar objective / constraints for scipy
+    # scalar goal / constraints for scipy
     def f_and_grad(self, u, which=0, weights=None):
         q0, dQ = self.stencil(u)
         if not np.all(np.isfinite(q0)):
             return 1e6, np.zeros(u.size)
-        o = self.objectives[which]
+        o = self.goals[which]
         s = self.obj_scale[which]
         if o.sense == "min":
             return q0[which] / s, dQ[which] / s
@@ -298,7 +298,7 @@ class _Problem:
 
 
 def _slsqp(prob, u0, which=0, extra=None, maxiter=200, ftol=1e-10):
-    """SLSQP from u0 on objective ``which``; ``extra``: additional (fun, jac) inequality constraints."""
+    """SLSQP from u0 on goal ``which``; ``extra``: additional (fun, jac) inequality constraints."""
     cons = []
     if prob.rows:
         cons.append(dict(type="ineq", fun=lambda u: prob.g_and_jac(u)[0], jac=lambda u: prob.g_and_jac(u)[1]))
@@ -317,7 +317,7 @@ def _slsqp(prob, u0, which=0, extra=None, maxiter=200, ftol=1e-10):
 
 
 def _better(a, b):
-    """Is run a better than run b (feasible first, then objective, then violation)?"""
+    """Is run a better than run b (feasible first, then goal, then violation)?"""
     fa, fb = a["violation"] <= FEASIBILITY_TOL, b["violation"] <= FEASIBILITY_TOL
     if fa != fb:
         return fa
@@ -505,45 +505,50 @@ def _correct(model, prob, constraints, static, best, maxiter, rounds, pairs, che
     return best, checks, k, runs, None
 
 
+@renamed_fields(objectives="goals")
 @dataclass
 class ParetoFront(Result):
-    """Non-dominated layouts for two objectives.
+    """Non-dominated layouts for two goals.
 
     Attributes
     ----------
-    objectives : list of Objective
+    goals : list of Goal
+        The two goals (formerly ``objectives``).
     values : ndarray (n_points, 2)
-        Objective quantities (their own units) along the front.
+        The goals' quantities (their own units) along the front.
     x : ndarray (n_points, n_var)
         Variable values of each point.
     feasible : ndarray (n_points,), bool
     """
 
-    objectives: list
+    goals: list
     values: np.ndarray
     x: np.ndarray
     feasible: np.ndarray
 
     def summary(self):
-        """One line per point of the front: the two objective values and feasibility."""
-        a, b = (o.label for o in self.objectives)
+        """One line per point of the front: the two goals' values and feasibility."""
+        a, b = (o.label for o in self.goals)
         lines = [f"Pareto front, {len(self.values)} points: {a} against {b}"]
         lines += [f"  {v[0]:12.6g} {v[1]:12.6g}{'' if ok else '  (infeasible)'}"
                   for v, ok in zip(self.values, self.feasible)]
         return "\n".join(lines)
 
     def to_dict(self):
-        """Objective labels, values, variables and feasibility of every point, as JSON data."""
-        return json_safe(dict(objectives=[o.label for o in self.objectives], values=self.values,
-                              x=self.x, feasible=self.feasible))
+        """Goal labels, values, variables and feasibility of every point, as JSON data (key ``goals``, formerly
+        ``objectives``)."""
+        return RenamedKeyDict(json_safe(dict(goals=[o.label for o in self.goals], values=self.values,
+                                             x=self.x, feasible=self.feasible)),
+                              {"objectives": "goals"}, "ParetoFront.to_dict")
 
     def plot(self, ax=None):
-        """The front in the plane of the two objectives."""
+        """The front in the plane of the two goals."""
         from ..plotting.sweep import plot_pareto
 
         return plot_pareto(self, ax=ax)
 
 
+@renamed_fields(objectives="goals", objective_values="goal_values")
 @dataclass
 class LayoutResult(Result):
     """Result of :func:`optimize_layout`.
@@ -553,8 +558,8 @@ class LayoutResult(Result):
     variable_names : list of str
     x, x_initial : ndarray (n_var,)
         Best and initial variable values (physical units).
-    objective_values : dict
-        Objective quantity (own unit) at the best point, by quantity key.
+    goal_values : dict
+        Each goal's quantity (own unit) at the best point, by quantity key (formerly ``objective_values``).
     constraint_values : dict
         Constrained quantity at the best point, by quantity key.
     feasible : bool
@@ -563,19 +568,19 @@ class LayoutResult(Result):
     system : MountingSystem
         The layout at the best point (a real system: ``system.modes()`` works).
     runs : list of dict
-        Every local run (start, objective, max violation, success, message).
-    objectives : list of Objective
-        What was optimised.
+        Every local run (start, normalised goal value, max violation, success, message).
+    goals : list of Goal
+        What was optimised (formerly ``objectives``).
     constraints : list of Constraint
         The requirements imposed.
     pareto : ParetoFront or None
-        The front when there are two objectives.
+        The front when there are two goals.
     n_designs : int
         Designs evaluated by the batched engine.
     elapsed_s : float
         Wall time of the optimisation, s.
     initial_values : dict
-        Objective and constrained quantities at the initial layout, by quantity key.
+        The goals' and constrained quantities at the initial layout, by quantity key.
     variables : list of Variable
         The variables (names, bounds, units), in the order of ``x``.
     study_checks : RequirementChecks or None
@@ -595,9 +600,9 @@ class LayoutResult(Result):
     variable_names: list
     x: np.ndarray
     x_initial: np.ndarray
-    objectives: list
+    goals: list
     constraints: list
-    objective_values: dict
+    goal_values: dict
     constraint_values: dict
     feasible: bool
     violations: list
@@ -654,15 +659,15 @@ class LayoutResult(Result):
         return self.summary()
 
     def summary(self):
-        """Variables (initial, optimum), objectives, constraints and how the search went."""
+        """Variables (initial, optimum), goals, constraints and how the search went."""
         lines = [f"{'variable':<32} {'initial':>12} {'optimum':>12}"]
         for nm, a, b in zip(self.variable_names, self.x_initial, self.x):
             lines.append(f"{nm:<32} {a:12.6g} {b:12.6g}")
         lines.append("")
-        for o in self.objectives:
+        for o in self.goals:
             k = o.quantity.key
-            lines.append(f"objective {o.label}: {self.initial_values.get(k, np.nan):.6g} -> "
-                         f"{self.objective_values[k]:.6g} {o.quantity.unit}")
+            lines.append(f"goal {o.label}: {self.initial_values.get(k, np.nan):.6g} -> "
+                         f"{self.goal_values[k]:.6g} {o.quantity.unit}")
         study = {} if self.study_checks is None else {c.key: c for c in self.study_checks.checks}
 
         def judged(v, ok):
@@ -686,13 +691,16 @@ class LayoutResult(Result):
         return "\n".join(lines)
 
     def to_dict(self):
-        """Variables, objective and constraint values, feasibility and the runs, as JSON data."""
-        return json_safe(dict(variables=dict(zip(self.variable_names, map(float, self.x))),
+        """Variables, goal and constraint values, feasibility and the runs, as JSON data.
+
+        Keys ``goals`` and each run's ``goal`` were ``objectives`` and ``objective`` (still read, deprecated).
+        """
+        out = json_safe(dict(variables=dict(zip(self.variable_names, map(float, self.x))),
                     initial=dict(zip(self.variable_names, map(float, self.x_initial))),
-                    objectives={k: float(v) for k, v in self.objective_values.items()},
+                    goals={k: float(v) for k, v in self.goal_values.items()},
                     constraints={k: float(v) for k, v in self.constraint_values.items()},
                     feasible=bool(self.feasible), violations=list(self.violations),
-                    runs=[dict(start=r["start"], objective=float(r["f"]), max_violation=float(r["violation"]),
+                    runs=[dict(start=r["start"], goal=float(r["f"]), max_violation=float(r["violation"]),
                                success=r["success"], message=r["message"]) for r in self.runs],
                     pareto=None if self.pareto is None else self.pareto.to_dict(),
                     n_designs=int(self.n_designs), elapsed_s=float(self.elapsed_s), basis=self.basis,
@@ -700,9 +708,11 @@ class LayoutResult(Result):
                     study_basis=None if self.study_checks is None else self.study_checks.to_dict(),
                     study_violations=self.study_violations, verify_error=self.verify_error,
                     verify_rounds=int(self.verify_rounds), verify_s=float(self.verify_s)))
+        out["runs"] = [RenamedKeyDict(r, {"objective": "goal"}, "LayoutResult.to_dict") for r in out["runs"]]
+        return RenamedKeyDict(out, {"objectives": "goals"}, "LayoutResult.to_dict")
 
     def plot(self, ax=None):
-        """Pareto front when there is one, else the objective/constraint values against their requirements."""
+        """Pareto front when there is one, else the goal/constraint values against their requirements."""
         from ..plotting.sweep import plot_layout_result
 
         return plot_layout_result(self, ax=ax)
@@ -720,7 +730,8 @@ def _as_list(items, cls, what):
     return items
 
 
-def optimize_layout(system, variables, objectives, constraints=(), *, kind="real", static=None, f_hz=None,
+@renamed_keywords(objectives="goals")
+def optimize_layout(system, variables, goals, constraints=(), *, kind="real", static=None, f_hz=None,
                     method="multistart", starts=4, seed=0, maxiter=200, pareto_points=9, popsize=15,
                     initial=None, verify=True):
     """Optimise mount rates, positions and angles of a mounting system.
@@ -730,9 +741,11 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
     system : MountingSystem
         Rigid base.  Non-Voigt elements keep their rates at ``f_hz`` (static by default) and cannot be variables.
     variables : sequence of Variable
-    objectives : Objective or sequence of one or two
-        Two objectives produce a Pareto front (``result.pareto``); the
-        returned best point is then the first objective's optimum.
+    goals : Goal or sequence of one or two
+        What to minimise, maximise or bring to a target (formerly
+        ``objectives``).  Two goals produce a Pareto front
+        (``result.pareto``); the returned best point is then the first
+        goal's optimum.
     constraints : sequence of Constraint
     kind : {"real", "complex"}
         Modes behind the modal quantities (undamped real modes by default, the
@@ -747,7 +760,7 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
     maxiter : int
         Iteration limit of each local run and of differential evolution.
     pareto_points : int
-        Points on the Pareto front (two objectives).
+        Points on the Pareto front (two goals).
     initial : array_like, optional
         Starting variable values (physical units); default the system's own.
     verify : bool
@@ -756,7 +769,7 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
         frequency-dependent elements, :func:`study_basis_checks`), search with
         a batched stand-in for the complex modes, and, when the best layout
         fails there, correct the search (module docstring); ``feasible`` then
-        means met on both.  With two objectives, the returned best point is
+        means met on both.  With two goals, the returned best point is
         judged (the front and its ``feasible`` flags are the search's, on the
         file's basis).  Judging one layout costs about 15 ms on the shipped
         4-mount layout; the stand-in makes the search up to about five times
@@ -770,27 +783,27 @@ def optimize_layout(system, variables, objectives, constraints=(), *, kind="real
     ------
     ParameterError
         Bad specification: unknown mount or parameter, reversed bounds, no or
-        more than two objectives, an infeasible constraint set.
+        more than two goals, an infeasible constraint set.
     """
     # One BLAS thread throughout: SLSQP's small dense algebra then gives the same bits whatever the
     # process's thread settings (a Dask client in the same process changes them), so runs are reproducible,
     # and tiny-matrix BLAS is faster single-threaded on this machine anyway.
     with single_threaded_blas():
-        return _optimize_layout(system, variables, objectives, constraints, kind=kind, static=static, f_hz=f_hz,
+        return _optimize_layout(system, variables, goals, constraints, kind=kind, static=static, f_hz=f_hz,
                                 method=method, starts=starts, seed=seed, maxiter=maxiter,
                                 pareto_points=pareto_points, popsize=popsize, initial=initial, verify=verify)
 
 
-def _optimize_layout(system, variables, objectives, constraints, *, kind, static, f_hz, method, starts, seed,
+def _optimize_layout(system, variables, goals, constraints, *, kind, static, f_hz, method, starts, seed,
                      maxiter, pareto_points, popsize, initial, verify):
     t0 = time.perf_counter()
     variables = _as_list(variables, Variable, "variable")
-    objectives = _as_list(objectives, Objective, "objective")
+    goals = _as_list(goals, Goal, "goal")
     constraints = _as_list(constraints, Constraint, "constraint")
     if not variables:
         raise ParameterError("optimize_layout: at least one variable is required")
-    if not 1 <= len(objectives) <= 2:
-        raise ParameterError(f"optimize_layout: one or two objectives are required, got {len(objectives)}")
+    if not 1 <= len(goals) <= 2:
+        raise ParameterError(f"optimize_layout: one or two goals are required, got {len(goals)}")
     check_choice("method", method, ("multistart", "global", "both"))
     starts = check("starts", starts, integer=True, lower=1, upper=1000)
     maxiter = check("maxiter", maxiter, shape=(), integer=True, lower=1, upper=10_000)
@@ -799,7 +812,7 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
     pareto_points = check("pareto_points", pareto_points, integer=True, lower=2, upper=200)
     check_constraint_set(constraints)
     model = LayoutModel(system, variables, kind=kind, static=static if static is not None else StaticLoad(), f_hz=f_hz)
-    prob = _Problem(model, objectives, constraints)
+    prob = _Problem(model, goals, constraints)
     x_init = model.initial() if initial is None else check("initial", initial, shape=(model.n_var,))
     u_init = np.clip(prob.to_u(x_init), 0, 1)
     q_init = prob.quantities_at(prob.to_x(u_init)[None])[0]
@@ -819,7 +832,7 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
         t_verify += time.perf_counter() - t1
     best, runs = _solve(prob, 0, method, starts, seed, maxiter, u_init, extra=search_extra, popsize=popsize)
     front = None
-    if len(objectives) == 2:
+    if len(goals) == 2:
         best2, runs2 = _solve(prob, 1, method, starts, seed, maxiter, u_init, popsize=popsize)
         runs += runs2
         f2_at = lambda u: prob.f_and_grad(u, 1)[0]  # noqa: E731
@@ -852,7 +865,7 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
         for i in keep:
             if not any(np.allclose(F[i], F[j], rtol=1e-9, atol=1e-12) for j in uniq):
                 uniq.append(i)
-        front = ParetoFront(objectives=objectives, values=Q[uniq][:, :2], x=prob.to_x(U[uniq]), feasible=feas[uniq])
+        front = ParetoFront(goals=goals, values=Q[uniq][:, :2], x=prob.to_x(U[uniq]), feasible=feas[uniq])
 
     prob.n_designs += sum(sp.n_designs for sp in search_sur)
     if verify:
@@ -870,7 +883,7 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
     u = best["u"]
     x = prob.to_x(u)
     q = prob.quantities_at(x[None])[0]
-    no = len(objectives)
+    no = len(goals)
     violations = []
     for j, c in enumerate(constraints):
         v = q[no + j]
@@ -884,10 +897,14 @@ def _optimize_layout(system, variables, objectives, constraints, *, kind, static
                   "mode's frequency)")
     return LayoutResult(
         variable_names=model.variable_names, x=x, x_initial=np.asarray(x_init, float),
-        objectives=objectives, constraints=constraints,
-        objective_values={o.quantity.key: float(q[i]) for i, o in enumerate(objectives)},
+        goals=goals, constraints=constraints,
+        goal_values={o.quantity.key: float(q[i]) for i, o in enumerate(goals)},
         constraint_values={c.quantity.key: float(q[no + j]) for j, c in enumerate(constraints)},
         feasible=not violations and study_ok, violations=violations, system=model.system_at(x), runs=runs,
         pareto=front, n_designs=prob.n_designs, elapsed_s=time.perf_counter() - t0,
         initial_values={k.key: float(v) for k, v in zip(prob.quantities, q_init)}, variables=list(model.variables),
         study_checks=checks, verify_error=verify_error, verify_rounds=rounds, verify_s=t_verify, basis=basis)
+
+
+#: Former names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
+__getattr__ = moved_getattr(__name__)

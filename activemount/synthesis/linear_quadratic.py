@@ -55,7 +55,7 @@ def lqg(P, nmeas=None, ncon=None, *, timeout_s=DEFAULT_TIMEOUT_S, scaling="auto"
     Returns
     -------
     DesignResult
-        ``objective = "lqg"``, ``method = "riccati"``; ``achieved_norm`` is the
+        ``norm = "lqg"``, ``method = "riccati"``; ``achieved_norm`` is the
         closed-loop H2 norm.  ``info`` holds ``lqr_gain`` (``u = -F x``) and
         ``kalman_gain`` ``L`` in the states and units of the physical
         generalized plant, and the closed-loop regulator and filter poles.
@@ -87,5 +87,5 @@ def lqg(P, nmeas=None, ncon=None, *, timeout_s=DEFAULT_TIMEOUT_S, scaling="auto"
         regulator_poles=np.asarray(E_reg), estimator_poles=np.asarray(E_est),
         riccati_solve_time_s=elapsed,
     )
-    return make_result(gp, Ks, objective="lqg", method="riccati", claimed=claimed, solve_time_s=elapsed,
+    return make_result(gp, Ks, norm="lqg", method="riccati", claimed=claimed, solve_time_s=elapsed,
                        info=info, name=name, band_hz=band_hz)

@@ -920,7 +920,7 @@ def level_degeneracy(P, nmeas, ncon, gamma, *, rtol=DEGENERACY_RTOL, points=800)
 
 
 # ------------------------------------------------------------------ drivers
-def _run(objective, P, nmeas, ncon, solver, backoff, timeout_s, what):
+def _run(norm, P, nmeas, ncon, solver, backoff, timeout_s, what):
     solver = str(solver).upper()
     if solver != "CLARABEL":
         import cvxpy as cp
@@ -936,14 +936,14 @@ def _run(objective, P, nmeas, ncon, solver, backoff, timeout_s, what):
     t0 = time.perf_counter()
     # The solver's own limit fires first; the process bound catches a hang in compilation.
     scaled = (A / alpha, B / np.sqrt(alpha), C / np.sqrt(alpha), D, nmeas, ncon)
-    worker = _hinf_worker if objective == "hinf" else _h2_worker
+    worker = _hinf_worker if norm == "hinf" else _h2_worker
     out = run_bounded(worker, scaled + (solver, backoff, 0.9 * budget), timeout_s=timeout_s,
                       routine=f"{what} ({solver})")
     out["solve_time_s"] = time.perf_counter() - t0
     # K(s) = K~(s / alpha) for the plant G~(s) = G(alpha s).
     r = np.sqrt(alpha)
     out["Ak"], out["Bk"], out["Ck"] = alpha * out["Ak"], r * out["Bk"], r * out["Ck"]
-    if objective == "h2":  # ||G||_2 = sqrt(alpha) ||G~||_2; the H-inf norm is invariant
+    if norm == "h2":  # ||G||_2 = sqrt(alpha) ||G~||_2; the H-inf norm is invariant
         for key in ("gamma", "gamma_optimal"):
             out[key] = r * out[key]
     out["frequency_scale_rad_s"] = alpha

@@ -32,17 +32,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..deprecation import moved_getattr, renamed_keywords
 from ..errors import PreconditionError
 from ..validation import check, check_choice
 
-__all__ = ["check_preconditions", "RANK_RTOL", "AXIS_RTOL", "OBJECTIVES"]
+__all__ = ["check_preconditions", "RANK_RTOL", "AXIS_RTOL", "NORMS"]
 
 #: Relative singular-value threshold of the rank tests.
 RANK_RTOL = 1e-9
 #: An eigenvalue ``lam`` counts as on the imaginary axis if ``|Re lam| <= AXIS_RTOL * max(1, |lam|)``.
 AXIS_RTOL = 1e-8
-#: Objectives whose preconditions are known.
-OBJECTIVES = ("hinf", "h2", "lqg")
+#: Closed-loop norms whose preconditions are known: ``"hinf"`` (H-infinity), ``"h2"``, ``"lqg"`` (the H2 norm of
+#: the LQG cost).  Formerly ``OBJECTIVES`` (a deprecated name now).
+NORMS = ("hinf", "h2", "lqg")
 
 
 def _fmt_s(lam):
@@ -89,15 +91,18 @@ def _uncontrollable_modes(A, B, rtol, stable_too=False):
     return bad
 
 
-def check_preconditions(gp, objective="hinf", *, rtol=RANK_RTOL):
+@renamed_keywords(objective="norm")
+def check_preconditions(gp, norm="hinf", *, rtol=RANK_RTOL):
     """Raise :class:`PreconditionError` if the plant violates a synthesis precondition.
 
     Parameters
     ----------
     gp : GeneralizedPlant
         The (scaled) problem; see :func:`activemount.synthesis.as_generalized_plant`.
-    objective : {"hinf", "h2", "lqg"}
-        ``"h2"`` and ``"lqg"`` also require ``D11 = 0``.
+    norm : {"hinf", "h2", "lqg"}
+        The closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or
+        ``"lqg"`` (the H2 norm of the LQG cost).  ``"h2"`` and ``"lqg"`` also
+        require ``D11 = 0``.  Formerly ``objective`` (deprecated).
     rtol : float
         Relative rank tolerance.
 
@@ -106,7 +111,7 @@ def check_preconditions(gp, objective="hinf", *, rtol=RANK_RTOL):
     dict
         The smallest relative singular values found in each test (diagnostics).
     """
-    check_choice("objective", objective, OBJECTIVES, where="check_preconditions")
+    check_choice("norm", norm, NORMS, where="check_preconditions")
     rtol = check("rtol", rtol, shape=(), positive=True, upper=1e-2, where="check_preconditions")
     b = gp.blocks(scaled=True)
     A, B1, B2, C1, C2 = b["A"], b["B1"], b["B2"], b["C1"], b["C2"]
@@ -174,12 +179,12 @@ def check_preconditions(gp, objective="hinf", *, rtol=RANK_RTOL):
                          "Add damping, move the weight's pole off the axis, or add an exogenous input there")
 
     # H2: strictly proper w -> z.
-    if objective in ("h2", "lqg") and np.any(np.abs(D11) > rtol * max(1.0, np.abs(b["D12"]).max())):
+    if norm in ("h2", "lqg") and np.any(np.abs(D11) > rtol * max(1.0, np.abs(b["D12"]).max())):
         i, j = np.unravel_index(np.argmax(np.abs(D11)), D11.shape)
         raise PreconditionError(
             f"D11 is not zero (largest entry {D11[i, j]:.3g} from '{w[j]}' to '{z[i]}'): every closed loop "
             "has an infinite H2 norm. Make the path from that exogenous input to that performance output "
-            "strictly proper (e.g. a low-pass input/noise weight), or use the H-infinity objective")
+            "strictly proper (e.g. a low-pass input/noise weight), or use the H-infinity norm")
     return diag
 
 
@@ -194,3 +199,7 @@ def _axis_zero_check(lam, M_of, rtol, what, why):
         if s[-1] <= max(rtol * scale, 1e-7 * scale):
             raise PreconditionError(
                 f"{what} loses rank at {_fmt_s(l_axis)}: a zero on the imaginary axis; {why}")
+
+
+#: Former names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
+__getattr__ = moved_getattr(__name__)

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from ..deprecation import deprecated_alias, warn_renamed
+from ..deprecation import RenamedKeyDict, deprecated_alias, renamed_fields, renamed_keywords, warn_renamed
 from ..errors import NormMismatchWarning, SynthesisError
 from ..results import Result, json_safe
 from .evaluation import AMPLIFICATION_BAND_HZ, TORQUE_NM, ClosedLoopEvaluation, evaluate_design
@@ -219,6 +219,7 @@ def h2_norm(sys, return_details=False):
 
 # ------------------------------------------------------------------ result
 
+@renamed_fields(objective="norm")
 @dataclass
 class DesignResult(Result):
     """A controller design with honest, independently computed figures of merit.
@@ -241,12 +242,13 @@ class DesignResult(Result):
     """Number of measurements (controller inputs)."""
     ncon: int
     """Number of control inputs (controller outputs)."""
-    objective: str
-    """``"hinf"``, ``"h2"`` or ``"lqg"``."""
+    norm: str
+    """The closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or ``"lqg"`` (the H2 norm of the LQG
+    cost).  Formerly ``objective`` (a deprecated alias now)."""
     method: str
     """``"riccati"`` or ``"lmi"`` (the one that produced the controller)."""
     achieved_norm: float
-    """Closed-loop norm computed here (H-infinity or H2 by :attr:`objective`; LQG reports H2)."""
+    """Closed-loop norm computed here (H-infinity or H2 by :attr:`norm`; LQG reports H2)."""
     claimed_norm: float | None
     """The solver's claim (gamma or certified bound), for comparison only."""
     solve_time_s: float
@@ -269,6 +271,8 @@ class DesignResult(Result):
     otherwise (then :meth:`evaluate` judges no limit)."""
 
     plant = deprecated_alias("plant", "generalized_plant", "DesignResult")
+    # activemount.comparison (being moved) still reads the former name, without a warning
+    objective = deprecated_alias("objective", "norm", "DesignResult", quiet_in=("activemount.comparison",))
 
     @property
     def physical_generalized_plant(self):
@@ -340,7 +344,7 @@ class DesignResult(Result):
         """JSON data (non-finite numbers as ``None``); with ``evaluation``, the default :meth:`evaluate` too."""
         gp = self.generalized_plant
         d = dict(
-            name=self.name, objective=self.objective, method=self.method,
+            name=self.name, norm=self.norm, method=self.method,
             achieved_norm=self.achieved_norm, claimed_norm=self.claimed_norm, claim_mismatch=self.claim_mismatch,
             norm_details={k: v for k, v in self.norm_details.items() if isinstance(v, (int, float, np.floating))},
             stable=self.stable, max_pole_real=float(np.max(self.closed_loop_poles.real)),
@@ -354,18 +358,18 @@ class DesignResult(Result):
         )
         if evaluation:
             d["evaluation"] = self.evaluate().to_dict()
-        return json_safe(d)
+        return RenamedKeyDict(json_safe(d), {"objective": "norm"}, "DesignResult.to_dict")
 
     def _display_facts(self):
-        """Name, objective and method, the achieved norm, the controller's order and the loop's stability."""
-        kind = {"hinf": "H-infinity", "h2": "H2", "lqg": "LQG"}[self.objective]
+        """Name, norm and method, the achieved norm, the controller's order and the loop's stability."""
+        kind = {"hinf": "H-infinity", "h2": "H2", "lqg": "LQG"}[self.norm]
         return [(None, f"{self.name or 'design'}"), (None, f"{kind} by {self.method}"),
                 ("norm", f"{self.achieved_norm:.4g}"), ("controller order", f"{self.controller.nstates}"),
                 ("closed loop", "stable" if self.stable else "UNSTABLE")]
 
     def summary(self):
         """Human-readable multi-line summary."""
-        kind = {"hinf": "H-infinity", "h2": "H2", "lqg": "LQG (H2 norm)"}[self.objective]
+        kind = {"hinf": "H-infinity", "h2": "H2", "lqg": "LQG (H2 norm)"}[self.norm]
         claim = "-" if self.claimed_norm is None else f"{self.claimed_norm:.6g}"
         lines = [
             f"{self.name or 'design'}: {kind}, method {self.method}",
@@ -415,7 +419,8 @@ def _margins(gp, K):
     return out
 
 
-def make_result(gp, K_scaled, *, objective, method, claimed, solve_time_s, info, name="", band_hz=None):
+@renamed_keywords(objective="norm")
+def make_result(gp, K_scaled, *, norm, method, claimed, solve_time_s, info, name="", band_hz=None):
     """Assemble a :class:`DesignResult` from a controller designed on the scaled plant.
 
     Forms the closed loop again, checks its poles, computes the achieved norm
@@ -428,20 +433,20 @@ def make_result(gp, K_scaled, *, objective, method, claimed, solve_time_s, info,
     if not is_stable(cl):
         worst = poles[np.argmax(poles.real)]
         raise SynthesisError(
-            f"{objective} design by {method}: the controller does not stabilise the plant (closed-loop pole "
+            f"{norm} design by {method}: the controller does not stabilise the plant (closed-loop pole "
             f"at {worst:.6g} rad/s); the solver's result is not usable (claimed norm {claimed})")
-    if objective == "hinf":
+    if norm == "hinf":
         achieved, det = hinf_norm(cl, return_details=True)
     else:
         achieved, det = h2_norm(cl, return_details=True)
     if claimed is not None and np.isfinite(achieved) and abs(claimed - achieved) > CLAIM_RTOL * achieved:
         # an achieved norm of exactly 0 (no performance channel left) has no relative difference
         apart = f"{100 * abs(claimed - achieved) / achieved:.2f} % apart" if achieved > 0 else "exactly 0 achieved"
-        warnings.warn(f"{objective} by {method}: the solver claims {claimed:.6g} but the closed loop achieves "
+        warnings.warn(f"{norm} by {method}: the solver claims {claimed:.6g} but the closed loop achieves "
                       f"{achieved:.6g} ({apart}); the achieved value is reported", NormMismatchWarning, stacklevel=3)
     margins = _margins(gp, K)
     return DesignResult(controller=K, closed_loop=cl, generalized_plant=gp, nmeas=gp.nmeas,
-                        ncon=gp.ncon, objective=objective, method=method, achieved_norm=float(achieved),
+                        ncon=gp.ncon, norm=norm, method=method, achieved_norm=float(achieved),
                         claimed_norm=None if claimed is None else float(claimed), solve_time_s=float(solve_time_s),
                         norm_details=det, closed_loop_poles=poles, margins=margins, info=dict(info),
                         band_hz=band_hz, name=name)

@@ -24,6 +24,7 @@ import time
 
 import numpy as np
 
+from ..deprecation import renamed_keywords
 from ..errors import SolverError
 from ..validation import check_choice
 from .lmi import DEFAULT_BACKOFF, DEFAULT_SOLVER, h2_lmi, hinf_lmi
@@ -38,7 +39,8 @@ __all__ = ["hinf", "h2", "METHODS", "prepare", "restore_d22"]
 METHODS = ("riccati", "lmi", "auto")
 
 
-def prepare(P, nmeas, ncon, objective, scaling="auto"):
+@renamed_keywords(objective="norm")
+def prepare(P, nmeas, ncon, norm, scaling="auto"):
     """GeneralizedPlant with preconditions checked, and its scaled plant with ``D22 = 0``.
 
     Parameters
@@ -47,8 +49,10 @@ def prepare(P, nmeas, ncon, objective, scaling="auto"):
         The problem ``[w, u] -> [z, y]``.
     nmeas, ncon : int or None
         Required with a plain ``StateSpace`` (see :func:`as_generalized_plant`).
-    objective : {"hinf", "h2"}
-        Which preconditions are checked.
+    norm : {"hinf", "h2", "lqg"}
+        The closed-loop norm minimised (``"hinf"`` H-infinity, ``"h2"``, or
+        ``"lqg"`` the H2 norm of the LQG cost): which preconditions are
+        checked.  Formerly ``objective`` (deprecated).
     scaling : {"auto", "none"}
         Numerical scaling of a plain ``StateSpace``.
 
@@ -66,7 +70,7 @@ def prepare(P, nmeas, ncon, objective, scaling="auto"):
         A synthesis precondition fails.
     """
     gp = as_generalized_plant(P, nmeas, ncon, scaling=scaling)
-    check_preconditions(gp, objective)
+    check_preconditions(gp, norm)
     D = np.array(gp.P.D, float)
     nz, nw = gp.P.noutputs - gp.nmeas, gp.P.ninputs - gp.ncon
     D22 = D[nz:, nw:].copy()
@@ -121,7 +125,7 @@ def _common(method, timeout_s, where):
     return check_timeout(timeout_s, where=where)
 
 
-def _design(objective, gp, D22, method, riccati_call, lmi_call, name, band_hz):
+def _design(norm, gp, D22, method, riccati_call, lmi_call, name, band_hz):
     """Run the chosen route (``auto`` falls back to the LMI and says why) and make the result."""
     extra = {}
     t0 = time.perf_counter()
@@ -139,7 +143,7 @@ def _design(objective, gp, D22, method, riccati_call, lmi_call, name, band_hz):
     Ks = restore_d22(out, D22, gp)
     info = {k: v for k, v in out.items() if k not in ("Ak", "Bk", "Ck", "Dk")}
     info.update(extra)
-    return make_result(gp, Ks, objective=objective, method=used, claimed=out.get("gamma"),
+    return make_result(gp, Ks, norm=norm, method=used, claimed=out.get("gamma"),
                        solve_time_s=out.get("solve_time_s", elapsed), info=info, name=name, band_hz=band_hz)
 
 
