@@ -49,7 +49,7 @@ activemount.sweep.spec.SweepSpec                          activemount.io.SweepSp
 activemount.sweep.spec.load_optimization_spec             activemount.io.load_optimization_spec
 activemount.sweep.spec.load_sweep_spec                    activemount.io.load_sweep_spec
 activemount.synthesis.design.Design                       activemount.io.Design
-activemount.synthesis.design.OBJECTIVES                   activemount.io.design.OBJECTIVES
+activemount.synthesis.design.OBJECTIVES                   activemount.io.design.NORMS
 activemount.synthesis.design.PLANT_SOURCES                activemount.io.design.PLANT_SOURCES
 activemount.synthesis.design.load_design                  activemount.io.load_design
 activemount.synthesis.design.register_plant_source        activemount.io.register_plant_source
@@ -91,6 +91,21 @@ activemount.mounts.transient.Table1Row                    activemount.reproducti
 activemount.mounts.transient.table1_comparison            activemount.reproductions.table1_comparison
 ========================================================  ==============================================================
 
+``activemount.synthesis.design.OBJECTIVES`` moved, and was renamed later (below).
+
+Names renamed in place (issue 23, one name per quantity); ``RENAMED_NAMES`` in
+:mod:`activemount.deprecation` must say the same:
+
+========================================================  ==============================================================
+old                                                       renamed
+========================================================  ==============================================================
+activemount.mounts.load_sensing.LoadSensingError          activemount.mounts.load_sensing.LoadSensingAccuracy
+activemount.synthesis.preconditions.OBJECTIVES            activemount.synthesis.preconditions.NORMS
+activemount.io.design.OBJECTIVES                          activemount.io.design.NORMS
+activemount.sweep.optimize.Objective                      activemount.sweep.optimize.Goal
+activemount.sweep.Objective                               activemount.sweep.Goal
+========================================================  ==============================================================
+
 Changed call forms: ``estimate_quasilinear(path)`` (a file path for ``data``;
 now a :class:`~activemount.mounts.StiffnessData`) and
 ``StiffnessData.write_csv(path)`` (now ``activemount.io.write_stiffness_data``)
@@ -115,7 +130,7 @@ import numpy as np
 import pytest
 
 from activemount._lazy import lazy_exports
-from activemount.deprecation import MOVED_MODULES, MOVED_NAMES, moved_module
+from activemount.deprecation import MOVED_MODULES, MOVED_NAMES, RENAMED_NAMES, moved_module
 from activemount.errors import (
     ActiveMountDeprecationWarning,
     ActiveMountWarning,
@@ -333,23 +348,27 @@ def test_table1_dict_keys_and_plot_keyword_seed_are_deprecated():
 
 # ------------------------------------------------- moved names and modules (issue 22)
 def _inventory():
-    """(names, modules) of the tables in this module's docstring: {old: new} and {old module: (successors,)}."""
-    names, modules, kind = {}, {}, None
+    """(names, modules, renamed) of the tables in this module's docstring: {old: new}, {old module: (successors,)}
+    and {old: renamed}."""
+    names, modules, renamed, kind = {}, {}, {}, None
     for line in __doc__.splitlines():
         words = line.split()
-        if words[:1] in (["old"], ["old", "module"]) or not words or line.startswith("="):
-            kind = {"old module": "modules", "old new": "names"}.get(" ".join(words[:2]), kind)
+        if words[:1] == ["old"] or not words or line.startswith("="):
+            kind = {"old module": "modules", "old new": "names", "old renamed": "renamed"}.get(" ".join(words[:2]),
+                                                                                              kind)
             continue
         if len(words) >= 2 and words[0].startswith("activemount.") and kind:
             old, new = words[0], " ".join(words[1:])
             if kind == "modules":
                 modules[old] = tuple(n.strip() for n in new.split(","))
             else:
-                names[old] = new
-    return names, modules
+                {"names": names, "renamed": renamed}[kind][old] = new
+    return names, modules, renamed
 
 
-NAMES_MOVED, MODULES_MOVED = _inventory()
+NAMES_MOVED, MODULES_MOVED, NAMES_RENAMED = _inventory()
+#: Base names renamed in place (issue 23): a moved name may have been renamed at its new home afterwards.
+BASE_RENAMED = {o.rsplit(".", 1)[1]: n.rsplit(".", 1)[1] for o, n in NAMES_RENAMED.items()}
 
 
 def _resolve(dotted):
@@ -369,6 +388,7 @@ def test_the_inventory_is_the_one_the_package_uses():
     assert len(NAMES_MOVED) == 55 and len(MODULES_MOVED) == 7  # the docstring tables parsed in full
     assert NAMES_MOVED == MOVED_NAMES
     assert MODULES_MOVED == MOVED_MODULES
+    assert len(NAMES_RENAMED) == 5 and NAMES_RENAMED == RENAMED_NAMES
     # the 18 names and 7 modules the io layer removed without a shim, as issue 22 counts them
     io_layer = [o for o, n in NAMES_MOVED.items() if o.rsplit(".", 1)[0] not in MODULES_MOVED
                 and not n.startswith("activemount.reproductions.")]
@@ -378,7 +398,7 @@ def test_the_inventory_is_the_one_the_package_uses():
 @pytest.mark.parametrize("old, new", sorted(NAMES_MOVED.items()), ids=sorted(NAMES_MOVED))
 def test_moved_name_works_from_its_old_place_and_warns_with_the_new_one(old, new):
     module, name = old.rsplit(".", 1)
-    assert new.rsplit(".", 1)[1] == name  # moved, not renamed
+    assert new.rsplit(".", 1)[1] == BASE_RENAMED.get(name, name)  # moved, not renamed (but renamed later)
     expected = _resolve(new)
     message = f"{module}: name '{name}' is deprecated; use '{new}'"
     with pytest.warns(ActiveMountDeprecationWarning) as rec:
@@ -540,3 +560,303 @@ def test_every_subpackage_and_public_module_is_an_attribute_of_its_package():
                          text=True, timeout=120, cwd=REPO)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == ""
+
+
+# ------------------------------------------------- names renamed in place (issue 23, one name per quantity)
+@pytest.mark.parametrize("old, new", sorted(NAMES_RENAMED.items()), ids=sorted(NAMES_RENAMED))
+def test_renamed_name_works_at_its_place_and_warns_with_the_new_one(old, new):
+    module, name = old.rsplit(".", 1)
+    expected = _resolve(new)
+    message = f"{module}: name '{name}' is deprecated; use '{new}'"
+    with pytest.warns(ActiveMountDeprecationWarning) as rec:
+        got = _from_import(module, name)
+    assert got is expected
+    assert [str(w.message) for w in rec] == [message]
+    assert rec[0].filename == __file__
+    with pytest.warns(ActiveMountDeprecationWarning, match=re.escape(message)):
+        assert getattr(importlib.import_module(module), name) is expected
+    mod = importlib.import_module(module)
+    assert name not in mod.__all__ and name not in dir(mod)
+    assert new.rsplit(".", 1)[1] in importlib.import_module(new.rsplit(".", 1)[0]).__all__
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert _from_import(*new.rsplit(".", 1)) is expected
+
+
+def test_the_new_names_of_the_renamed_say_what_they_are():
+    from activemount.io.design import NORMS
+    from activemount.mounts import LoadSensedMount, LoadSensingAccuracy
+    from activemount.results import Result
+    from activemount.synthesis.preconditions import NORMS as PRECONDITION_NORMS
+
+    assert NORMS == PRECONDITION_NORMS == ("hinf", "h2", "lqg")
+    acc = LoadSensedMount(MOUNT_D).sensing_error(F)
+    assert type(acc) is LoadSensingAccuracy and isinstance(acc, Result) and not isinstance(acc, Exception)
+
+
+def _warns_renamed(old, new, what="keyword"):
+    return pytest.warns(ActiveMountDeprecationWarning, match=f"{what} '{re.escape(old)}' is deprecated; "
+                                                             f"use '{re.escape(new)}'")
+
+
+# -- Actuator.peak_force_n -> force_limit_n (a limit, like stroke_limit_m)
+def test_actuator_peak_force_n_is_deprecated_for_force_limit_n():
+    from activemount.mounts import Actuator
+
+    new = Actuator(stroke_limit_m=1e-3, force_limit_n=200.0)
+    with _warns_renamed("peak_force_n", "force_limit_n"):
+        old = Actuator(stroke_limit_m=1e-3, peak_force_n=200.0)
+    assert old == new and old.force_limit_n == 200.0
+    with _warns_renamed("peak_force_n", "force_limit_n", "attribute"):
+        assert new.peak_force_n == 200.0
+    with pytest.raises(ParameterError, match=r"'peak_force_n' \(deprecated\) and 'force_limit_n'"):
+        Actuator(peak_force_n=1.0, force_limit_n=1.0)
+    # the element's property too (it reads its actuator's)
+    assert ACTIVE_MOUNT_D.force_limit_n == ACTIVE_MOUNT_D.actuator.force_limit_n == 200.0
+    with pytest.warns(ActiveMountDeprecationWarning, match="ActiveElement: attribute 'peak_force_n'"):
+        assert PIEZO_MOUNT.peak_force_n == PIEZO_MOUNT.force_limit_n
+
+
+def test_actuator_file_key_peak_force_n_warns_naming_the_file():
+    table = {"model": "active-piezo", "preset": "piezo_mount",
+             "actuator": {"stroke_limit_m": PIEZO_MOUNT.stroke_limit_m, "peak_force_n": PIEZO_MOUNT.force_limit_n}}
+    with pytest.warns(ActiveMountDeprecationWarning,
+                      match=re.escape("f.toml: mounts[0].actuator: key 'peak_force_n' is deprecated; "
+                                      "use 'force_limit_n'")):
+        e = element_from_spec(table, where="f.toml: mounts[0]")
+    assert e == PIEZO_MOUNT
+    table["actuator"]["force_limit_n"] = 1.0
+    with pytest.raises(SystemFileError, match=r"keys 'peak_force_n' \(deprecated\) and 'force_limit_n'"):
+        element_from_spec(table, where="w")
+
+
+def test_a_quiet_alias_is_quiet_only_in_the_modules_it_names():
+    # a module not yet updated (activemount.active_input, being moved) reads the old name without a warning
+    code = compile("value = mount.peak_force_n", "<moved module>", "exec")
+    ns = {"__name__": "activemount.active_input", "mount": ACTIVE_MOUNT_D}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        exec(code, ns)
+    assert ns["value"] == 200.0
+    with pytest.warns(ActiveMountDeprecationWarning):
+        exec(code, {"__name__": "user_code", "mount": ACTIVE_MOUNT_D})
+
+
+# -- t_end -> t_end_s
+def _same_response(a, b):
+    np.testing.assert_array_equal(a.time, b.time)
+    np.testing.assert_array_equal(a.outputs, b.outputs)
+
+
+@pytest.mark.parametrize("call", ["simulate", "compare_models"])
+def test_t_end_keyword_is_deprecated_for_t_end_s(call):
+    from activemount.mounts import compare_models, simulate, step_excitation
+
+    step = step_excitation(0.0, 1.0, 0.01)
+    fn = {"simulate": lambda **kw: simulate(MOUNT_D, step, dt=1e-3, **kw),
+          "compare_models": lambda **kw: compare_models([MOUNT_D], step, dt=1e-3, **kw).responses[0]}[call]
+    new = fn(t_end_s=0.05)
+    with _warns_renamed("t_end", "t_end_s"):
+        old = fn(t_end=0.05)
+    _same_response(old, new)
+    assert new.time[-1] == 0.05
+    with pytest.raises(ParameterError, match=r"'t_end' \(deprecated\) and 't_end_s'"):
+        fn(t_end=0.05, t_end_s=0.05)
+
+
+def test_table1_comparison_and_check_time_take_t_end_s(monkeypatch):
+    import activemount.reproductions as rep
+    from activemount.io import realistic_profile
+    from activemount.mounts import step_excitation
+
+    step = step_excitation(0.0, 1.0, 0.01)
+    seen = []
+    monkeypatch.setattr(rep, "simulate", lambda model, exc, t_end_s, **kw: seen.append(t_end_s))
+    monkeypatch.setattr(rep, "estimate_effective_c1", lambda r, how: 1e-11)
+    monkeypatch.setattr(rep, "Table1Row", lambda *a: a)
+    rep.table1_comparison(t_end_s=0.25)
+    with _warns_renamed("t_end", "t_end_s"):
+        rep.table1_comparison(t_end=0.25)
+    assert seen == [0.25] * 8
+    profile = realistic_profile()
+    assert profile.check_time(t_end_s=1.0) == 1.0
+    with _warns_renamed("t_end", "t_end_s"):
+        assert profile.check_time(t_end=1.0) == step.check_time(1.0) == 1.0
+
+
+def test_cli_option_t_end_is_a_hidden_deprecated_alias_of_t_end_s(capsys):
+    from helpers import run_cli
+
+    argv = ["simulate", "--model", "linear", "--step", "0", "3.7"]
+    rc_new, out_new, err_new = run_cli(capsys, *argv, "--t-end-s", "0.05")
+    rc_old, out_old, err_old = run_cli(capsys, *argv, "--t-end", "0.05")
+    assert rc_new == rc_old == 0 and err_new == ""
+    assert err_old == ("activemount: warning: activemount simulate: option '--t-end' is deprecated; "
+                       "use '--t-end-s'\n")
+    assert out_old.splitlines()[1:] == out_new.splitlines()[1:]  # the first line holds the wall time
+    assert ", 0.05 s (" in out_old.splitlines()[0]
+    rc, _, err = run_cli(capsys, *argv, "--t-end", "0.05", "--t-end-s", "0.05")
+    assert rc == 2 and "options '--t-end' (deprecated) and '--t-end-s'" in err
+    rc, out, _ = run_cli(capsys, "simulate", "--help")
+    assert "--t-end-s" in out and "--t-end " not in out and "--t-end\n" not in out
+
+
+# -- "objective" of a feedback design -> norm
+@pytest.fixture(scope="module")
+def design_result():
+    from _synthesis_problems import dgkf_scalar
+
+    from activemount.synthesis import hinf
+
+    P, _, _ = dgkf_scalar(1.0)
+    return hinf(P, nmeas=1, ncon=1, method="riccati")
+
+
+def test_design_result_objective_is_deprecated_for_norm(design_result):
+    from activemount.synthesis.result import DesignResult, make_result
+
+    r = design_result
+    assert r.norm == "hinf" and r.to_dict(evaluation=False)["norm"] == "hinf"
+    with _warns_renamed("objective", "norm", "attribute"):
+        assert r.objective == "hinf"
+    with pytest.warns(ActiveMountDeprecationWarning, match="DesignResult.to_dict: key 'objective'"):
+        assert r.to_dict(evaluation=False)["objective"] == "hinf"
+    fields = {f.name: getattr(r, f.name) for f in dataclasses.fields(r)}
+    with _warns_renamed("objective", "norm"):
+        old = DesignResult(**{("objective" if k == "norm" else k): v for k, v in fields.items()})
+    assert old.norm == "hinf"
+    Ks = r.generalized_plant.scale_controller(r.controller)
+    kw = dict(method="riccati", claimed=None, solve_time_s=0.0, info={})
+    with pytest.warns(ActiveMountDeprecationWarning, match="make_result: keyword 'objective'"):
+        again = make_result(r.generalized_plant, Ks, objective="hinf", **kw)
+    assert again.norm == "hinf" and again.achieved_norm == make_result(r.generalized_plant, Ks, norm="hinf",
+                                                                       **kw).achieved_norm
+    with pytest.raises(ParameterError, match=r"'objective' \(deprecated\) and 'norm'"):
+        make_result(r.generalized_plant, Ks, objective="hinf", norm="hinf", **kw)
+
+
+@pytest.mark.parametrize("fn", ["check_preconditions", "prepare"])
+def test_precondition_keyword_objective_is_deprecated_for_norm(fn, design_result):
+    from activemount.synthesis.preconditions import check_preconditions
+    from activemount.synthesis.synthesize import prepare
+
+    gp = design_result.generalized_plant
+    call = {"check_preconditions": lambda **kw: check_preconditions(gp, **kw),
+            "prepare": lambda **kw: prepare(gp, None, None, **kw)[0].P.D.tolist()}[fn]
+    new = call(norm="h2")
+    with pytest.warns(ActiveMountDeprecationWarning, match=f"{fn}: keyword 'objective' is deprecated; use 'norm'"):
+        assert call(objective="h2") == new
+    with pytest.raises(ParameterError, match=r"'objective' \(deprecated\) and 'norm'"):
+        call(objective="h2", norm="h2")
+
+
+def _design_file(tmp_path, key):
+    from helpers import REPO
+
+    text = (REPO / "designs" / "sdof_hinf.toml").read_text()
+    assert 'norm = "hinf"' in text
+    p = tmp_path / f"{key}.toml"
+    p.write_text(text.replace('norm = "hinf"', key))
+    return p
+
+
+def test_design_file_key_objective_is_deprecated_for_norm(tmp_path):
+    from activemount.io import load_design
+
+    new = load_design(_design_file(tmp_path, 'norm = "h2"'))
+    old_path = _design_file(tmp_path, 'objective = "h2"')
+    with pytest.warns(ActiveMountDeprecationWarning,
+                      match=re.escape(f"{old_path}: key 'objective' is deprecated; use 'norm'")) as rec:
+        old = load_design(old_path)
+    assert rec[0].filename == __file__
+    assert old.norm == new.norm == "h2"
+    with _warns_renamed("objective", "norm", "attribute"):
+        assert old.objective == "h2"
+    with pytest.raises(SystemFileError, match=r"keys 'objective' \(deprecated\) and 'norm'"):
+        load_design(_design_file(tmp_path, 'objective = "h2"\nnorm = "h2"'))
+
+
+def test_shipped_files_use_the_new_keys():
+    from helpers import REPO
+
+    for p in sorted((REPO / "designs").glob("*.toml")) + sorted((REPO / "systems").glob("*.toml")):
+        text = p.read_text()
+        assert not re.search(r"^\s*(objective\s*=|\[\[objectives\]\]|peak_force_n\s*=)", text, re.M), p
+
+
+# -- "objective" of the layout optimiser -> goal
+@pytest.fixture(scope="module")
+def layout():
+    from activemount.io import load_system
+    from activemount.sweep import Goal, Quantity, Variable
+
+    from helpers import REPO
+
+    return (load_system(REPO / "systems" / "pendulum_3mount.toml"),
+            [Variable("torque_rod", "stiffness.q", 50e3, 500e3)], Goal(Quantity("decoupling", "roll"), "max"))
+
+
+def test_optimize_layout_objectives_are_deprecated_for_goals(layout):
+    from activemount.sweep import optimize_layout
+
+    system, variables, goal = layout
+    kw = dict(starts=1, verify=False, maxiter=20)
+    new = optimize_layout(system, variables, goals=goal, **kw)
+    with _warns_renamed("objectives", "goals"):
+        old = optimize_layout(system, variables, objectives=goal, **kw)
+    np.testing.assert_array_equal(old.x, new.x)
+    assert new.goals == [goal] and new.goal_values == old.goal_values
+    with _warns_renamed("objectives", "goals", "attribute"):
+        assert new.objectives == new.goals
+    with _warns_renamed("objective_values", "goal_values", "attribute"):
+        assert new.objective_values == new.goal_values
+    d = new.to_dict()
+    assert "goals" in d and "objectives" not in d and "goal" in d["runs"][0] and "objective" not in d["runs"][0]
+    with pytest.warns(ActiveMountDeprecationWarning, match="LayoutResult.to_dict: key 'objectives'"):
+        assert d["objectives"] == d["goals"]
+    with pytest.warns(ActiveMountDeprecationWarning, match="LayoutResult.to_dict: key 'objective'"):
+        assert d["runs"][0]["objective"] == d["runs"][0]["goal"]
+    with pytest.raises(ParameterError, match=r"'objectives' \(deprecated\) and 'goals'"):
+        optimize_layout(system, variables, objectives=goal, goals=goal, **kw)
+
+
+def test_pareto_front_objectives_are_deprecated_for_goals(layout):
+    from activemount.sweep import ParetoFront
+
+    goal = layout[2]
+    new = ParetoFront(goals=[goal, goal], values=np.ones((1, 2)), x=np.ones((1, 1)), feasible=np.ones(1, bool))
+    with _warns_renamed("objectives", "goals"):
+        old = ParetoFront(objectives=[goal, goal], values=np.ones((1, 2)), x=np.ones((1, 1)),
+                          feasible=np.ones(1, bool))
+    assert old.goals == new.goals
+    with _warns_renamed("objectives", "goals", "attribute"):
+        assert new.objectives == new.goals
+    with pytest.warns(ActiveMountDeprecationWarning, match="ParetoFront.to_dict: key 'objectives'"):
+        assert new.to_dict()["objectives"] == new.to_dict()["goals"] == [goal.label] * 2
+
+
+def _optimisation_file(tmp_path, table):
+    from helpers import REPO
+
+    text = (REPO / "designs" / "layout_optimisation.toml").read_text()
+    assert text.count("[[goals]]") == 1
+    text = text.replace('system = "../systems/', f'system = "{(REPO / "systems").as_posix()}/')
+    p = tmp_path / f"{table.strip('[]').replace('[', '')}.toml"
+    p.write_text(text.replace("[[goals]]", table))
+    return p
+
+
+def test_optimisation_file_key_objectives_is_deprecated_for_goals(tmp_path):
+    from activemount.io import load_optimization_spec
+
+    new = load_optimization_spec(_optimisation_file(tmp_path, "[[goals]]"))
+    old_path = _optimisation_file(tmp_path, "[[objectives]]")
+    with pytest.warns(ActiveMountDeprecationWarning,
+                      match=re.escape(f"{old_path}: key 'objectives' is deprecated; use 'goals'")):
+        old = load_optimization_spec(old_path)
+    assert old.goals == new.goals and len(new.goals) == 1
+    with _warns_renamed("objectives", "goals", "attribute"):
+        assert new.objectives == new.goals
+    both = _optimisation_file(tmp_path, "[[goals]]\nquantity = \"decoupling\"\nmode = \"roll\"\n[[objectives]]")
+    with pytest.raises(SystemFileError, match=r"keys 'objectives' \(deprecated\) and 'goals'"):
+        load_optimization_spec(both)
