@@ -231,7 +231,7 @@ def _merged_words(res):
         others = [n for n in c["same_as"] if n not in content]
         if content:
             out.append(f"{', '.join(content)} {'has' if len(content) == 1 else 'have'} the same design content as "
-                       f"{c['name']} (generalized plant, objective, route and options): designed once, one line and "
+                       f"{c['name']} (generalized plant, norm, route and options): designed once, one line and "
                        "one row for them")
         if others:
             out.append(f"{', '.join(others)} {'is' if len(others) == 1 else 'are'} the same controller as "

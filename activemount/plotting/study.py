@@ -85,7 +85,7 @@ def plot_active_forces(f_hz, sinusoidal, designs, evaluations, torque_nm, ax=Non
         Torque amplitude (N m).
     ax : Axes, optional
     labels : list of str, optional
-        Legend entry of each design (default ``name (objective, method)``).
+        Legend entry of each design (default ``name (norm, method)``).
 
     Returns
     -------

@@ -22,11 +22,11 @@ Weights are constants or SISO ``control`` systems, one per signal, in physical
 terms: an input weight maps the normalized exogenous signal to the physical one
 (``T = W_T * w_T``, e.g. ``W_T = 100`` N m); an output weight maps the physical
 output to the normalized performance signal (``z_F = W_F * F``, e.g. ``1/500``
-per N).  The H-infinity / H2 norm of the normalized closed loop is the design
-objective, so ``w`` and ``z`` are never rescaled afterwards.
+per N).  The H-infinity / H2 norm of the normalized closed loop is the norm
+the design minimises, so ``w`` and ``z`` are never rescaled afterwards.
 
 Numerical scaling (docs/theory.md#numerics, item 1: hydraulic states span 1e-5 m^3/s to 1e5 Pa, the
-raw ``A`` had condition ~1e17) changes only what leaves the objective
+raw ``A`` had condition ~1e17) changes only what leaves that norm
 unchanged: a diagonal state similarity (slycot ``tb01id`` balancing of
 ``[A B; C 0]``), the units of ``u`` and of ``y``.  A controller designed on the
 scaled plant maps ``y_s -> u_s``; :meth:`GeneralizedPlant.unscale_controller`
