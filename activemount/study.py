@@ -373,16 +373,16 @@ def _objective_and_band(system, plan, band_hz):
 _DESIGN_CACHE = {}
 
 
-def _content_key(gp, objective, method, options, band):
+def _content_key(gp, norm, method, options, band):
     """Digest of what a synthesis depends on: the generalized plant's matrices, scalings and signal names, the
-    objective, route, solver options and band (never the design's name or file)."""
+    norm, route, solver options and band (never the design's name or file)."""
     h = hashlib.sha256()
     for M in (gp.P.A, gp.P.B, gp.P.C, gp.P.D, gp.state_scale, gp.u_scale, gp.y_scale):
         a = np.ascontiguousarray(np.asarray(M, dtype=float))
         h.update(repr(a.shape).encode())
         h.update(a.tobytes())
     labels = (list(gp.P.input_labels), list(gp.P.output_labels), gp.nmeas, gp.ncon)
-    h.update(repr((labels, objective, method, sorted((k, repr(v)) for k, v in options.items()),
+    h.update(repr((labels, norm, method, sorted((k, repr(v)) for k, v in options.items()),
                    None if band is None else tuple(float(b) for b in band))).encode())
     return h.hexdigest()
 
@@ -394,7 +394,7 @@ def _synthesise(plan, system, band, device):
     design (named as its design, ``system`` attached as the device it is judged
     on) and, per design, the index of the first design with the same content
     (its own index when it is the first).  A design whose content (generalized
-    plant, objective, route, options, band) was synthesised before, in this
+    plant, norm, route, options, band) was synthesised before, in this
     study or an earlier one of this process, is not synthesised again.
     """
     from . import synthesis as syn
@@ -404,15 +404,15 @@ def _synthesise(plan, system, band, device):
     if plan.source == "generic":
         plant = system.plant()
         fn = {"hinf": syn.hinf, "h2": syn.h2, "lqg": lqg}
-        for name, objective, kw in default_design_specs(system, band):
+        for name, norm, kw in default_design_specs(system, band):
             gp = syn.generalized_plant(plant, **kw)
-            jobs.append((name, _content_key(gp, objective, "auto", {}, band),
-                         lambda gp=gp, f=fn[objective], name=name: f(gp, name=name, band_hz=tuple(band))))
+            jobs.append((name, _content_key(gp, norm, "auto", {}, band),
+                         lambda gp=gp, f=fn[norm], name=name: f(gp, name=name, band_hz=tuple(band))))
     else:
         for d in plan.designs:
             plant = system.plant(**d.plant_options)
             gp = d.generalized_plant(plant)
-            jobs.append((d.name, _content_key(gp, d.objective, d.method, d.options, d.band_hz),
+            jobs.append((d.name, _content_key(gp, d.norm, d.method, d.options, d.band_hz),
                          lambda d=d, plant=plant: d.run(plant=plant, device=device)))
     out, first = [], {}
     same = []

@@ -296,7 +296,7 @@ def compare_active_control(system, designs, *, objective, band_hz, torque_nm=100
             same_as=list(same_as[k]) if same_as else [], f_hz=fw, cost_n2=cost,
             amplification_f_hz=fw, amplification_db=_db(cost, cost_passive), stroke_f_hz=fw,
             stroke_m={u: np.abs(x_A[j]) for j, u in enumerate(acts)},
-            details=dict(design=d.name, objective=d.objective, method=d.method,
+            details=dict(design=d.name, norm=d.norm, method=d.method,
                          bound_own_stroke_db=bd.get("own_stroke_db"), gap_own_stroke_db=bd.get("gap_own_db"))))
     return ActiveControlComparison(system=system.name, objective=objective, band_hz=band, torque_nm=T0,
                                    amplification_band_hz=wide, lines=lines,

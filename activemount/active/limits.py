@@ -179,7 +179,7 @@ def _limit_overrides(limits, inputs):
 def _element_limits(element, input_name, element_name, stroke_output, pressure_output, x_static, override):
     """:class:`ActuatorLimits` of one active element under a static deflection ``x_static`` (m)."""
     stroke = override.get("stroke_limit_m", element.stroke_limit_m)
-    force = override.get("force_limit_n", element.peak_force_n)
+    force = override.get("force_limit_n", element.force_limit_n)
     sig = element.pressure_signal
     static_p, static_f = None, 0.0
     if sig is not None:
@@ -210,7 +210,7 @@ def actuator_limits(system, limits="device", *, static_torque_nm=0.0):
         With at least one active mount.
     limits : "device", None or dict
         ``"device"``: each actuator's own ``stroke_limit_m`` and
-        ``peak_force_n`` and the cavitation limit at :data:`P_VAPOUR_PA`.
+        ``force_limit_n`` and the cavitation limit at :data:`P_VAPOUR_PA`.
         ``None``: no limit at all.  A dict overrides the device values for
         every input (keys ``stroke_limit_m``, ``force_limit_n`` (``None`` removes
         the limit), ``cavitation`` (bool), ``min_pressure_limit_pa`` (absolute,

@@ -30,7 +30,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..deprecation import renamed_fields, take_renamed
+from ..deprecation import deprecated_alias, renamed_fields, take_renamed
 from ..errors import ParameterError
 from ..validation import check, checked_replace
 from .elements import ELEMENT_INPUTS, ELEMENT_OUTPUT, Element, _ret, as_f_hz
@@ -56,6 +56,7 @@ ACTIVE_INPUTS = (*ELEMENT_INPUTS, "u")
 
 
 # ----------------------------------------------------------------- actuator
+@renamed_fields(peak_force_n="force_limit_n")
 @dataclass(frozen=True)
 class Actuator:
     """Actuator dynamics from the command ``u`` (m) to the displacement ``x_A`` (m).
@@ -78,7 +79,7 @@ class Actuator:
     """Damping ratio of the second-order model (> 0); ``None`` for first order or ideal."""
     stroke_limit_m: float | None = None
     """Largest actuator displacement amplitude ``|x_A|`` in m (> 0); ``None`` for unlimited."""
-    peak_force_n: float | None = None
+    force_limit_n: float | None = None
     """Largest force on the actuator's moving part in N (> 0), mean and dynamic parts together; ``None`` for
     unlimited.  Hydraulic-based mount: the piston force ``A_A p_1``; piezoelectric mount: the stack force."""
 
@@ -90,8 +91,8 @@ class Actuator:
                                                allow_none=True, where=where))
         object.__setattr__(self, "stroke_limit_m", check("stroke_limit_m", self.stroke_limit_m, shape=(),
                                                          positive=True, allow_none=True, where=where))
-        object.__setattr__(self, "peak_force_n", check("peak_force_n", self.peak_force_n, shape=(),
-                                                       positive=True, allow_none=True, where=where))
+        object.__setattr__(self, "force_limit_n", check("force_limit_n", self.force_limit_n, shape=(),
+                                                        positive=True, allow_none=True, where=where))
         if self.zeta is not None and self.f_a_hz is None:
             raise ParameterError(f"{where}: parameter 'zeta' = {self.zeta:g} violates the rule: "
                                  "needs 'f_a_hz' (the natural frequency of the second-order model)")
@@ -188,9 +189,12 @@ class ActiveElement(Element):
         return self.actuator.stroke_limit_m
 
     @property
-    def peak_force_n(self):
-        """The actuator's peak force in N, ``None`` when unlimited."""
-        return self.actuator.peak_force_n
+    def force_limit_n(self):
+        """The actuator's force limit in N, ``None`` when unlimited."""
+        return self.actuator.force_limit_n
+
+    # deprecated alias of force_limit_n
+    peak_force_n = deprecated_alias("peak_force_n", "force_limit_n", "ActiveElement")
 
     def actuator_force_coefficients(self, f_hz):
         """Coefficients of the actuator force ``F_A = c_x x_A + c_p p`` in the monitored signals.
@@ -436,7 +440,7 @@ ACTIVE_MOUNT_D_AREA_RATIO = 0.25
 #: force ``A_A p_1`` reaches 200 N at 240 kPa, beyond the roughly 100 kPa of
 #: pressure swing below which the upper chamber cavitates: the fluid, not the
 #: actuator's force, is the binding limit after the stroke.
-ACTIVE_MOUNT_D_ACTUATOR = Actuator(stroke_limit_m=1.0e-3, peak_force_n=200.0)
+ACTIVE_MOUNT_D_ACTUATOR = Actuator(stroke_limit_m=1.0e-3, force_limit_n=200.0)
 
 ACTIVE_MOUNT_D = HydraulicActiveMount.from_passive(MOUNT_D, A_A=ACTIVE_MOUNT_D_AREA_RATIO * MOUNT_D.A_r,
                                                    actuator=ACTIVE_MOUNT_D_ACTUATOR)
@@ -602,7 +606,7 @@ class PiezoActiveMount(ActiveElement):
 #: REPRESENTATIVE values: a multilayer piezo stack extends by about 0.1-0.15 % of
 #: its length, so a 60-80 mm stack gives a free stroke of the order of 0.05-0.1 mm;
 #: its blocking force is its stiffness times its free stroke (100 N/um times 80 um).
-PIEZO_ACTUATOR = Actuator(stroke_limit_m=80e-6, peak_force_n=8.0e3)
+PIEZO_ACTUATOR = Actuator(stroke_limit_m=80e-6, force_limit_n=8.0e3)
 
 PIEZO_MOUNT_FORCE_LEVER = PiezoActiveMount(
     k_p=1.0e8, k_h=5.0e8, A_s=3.0e-4, k_s=1.0e5, b_s=2.0e3, C=9.0e-11, A_L=3.0e-3,
