@@ -17,10 +17,9 @@ first use).  Names that moved keep working from their old place with an
 (:mod:`activemount.deprecation`).
 """
 
-__version__ = "0.1.0"
-
 from . import errors
 from ._lazy import lazy_exports
+from ._version import __version__
 from .deprecation import moved_names
 from .errors import *  # noqa: F403  (light: the exception hierarchy only)
 from .errors import __all__ as _errors_all

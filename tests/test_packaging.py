@@ -65,3 +65,14 @@ print(";".join(bad))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip() == "", f"rebound by a submodule import: {out.stdout.strip()}"
+
+
+def test_the_version_is_written_once():
+    # pyproject.toml reads the version from activemount/_version.py; the package re-exports it
+    import activemount
+    from activemount._version import __version__
+
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+    assert "version" not in project and "version" in project["dynamic"]
+    assert _config()["dynamic"]["version"] == {"attr": "activemount._version.__version__"}
+    assert activemount.__version__ == __version__

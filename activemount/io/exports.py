@@ -25,6 +25,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .._version import __version__
 from ..errors import NotRealizableError, ParameterError, SystemFileError
 
 # The signal-unit and version helpers below serve the FMU and .mat writers; they are not public API.
@@ -99,12 +100,12 @@ def _match(name, element):
 def package_version():
     """activemount's version, for the files it writes.
 
-    Read from the root package, which Python initialised before this module:
-    an attribute of it, not an import of the application layer.
+    Returns
+    -------
+    str
+        :data:`activemount._version.__version__`.
     """
-    import sys
-
-    return sys.modules[__name__.split(".", 1)[0]].__version__
+    return __version__
 
 
 def signal_unit(name, element=False):
