@@ -50,9 +50,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SystemFileError
-from .elements import take_keys
+from ._common import take_keys, wrap_errors
 from .files import read_toml, resolve_relative
-from .system import load_system, wrap_errors
+from .system import load_system
 
 __all__ = ["ControlSpec", "load_control_spec", "ENGINE_PRESETS"]
 

@@ -58,7 +58,7 @@ from ..errors import ActiveMountError, ParameterError, SolverError, SynthesisErr
 from ..synthesis.plant import generalized_plant
 from ..synthesis.riccati import DEFAULT_TIMEOUT_S, MAX_TIMEOUT_S, time_budget
 from ..synthesis.weights import high_pass_weight, shaped_weight
-from .elements import take_keys
+from ._common import take_keys
 from .files import as_path, read_toml
 from .system import load_system
 
@@ -459,7 +459,7 @@ class Design:
         deadline.  Synthesis errors (a failed precondition, a solver that
         failed or ran out of time) name the design file.
         """
-        from ..synthesis import lqg
+        from ..synthesis.linear_quadratic import lqg
         from ..synthesis.synthesize import h2, hinf
 
         with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):

@@ -44,6 +44,7 @@ from ..mounts.elements import TabulatedElement, VoigtElement
 from ..mounts.hydraulic import HydraulicMount
 from ..mounts.presets import get_preset
 from ..validation import check
+from ._common import take_keys
 from .files import as_path, read_csv, read_toml, resolve_relative
 
 __all__ = [
@@ -86,42 +87,6 @@ def register_model(name, factory):
         raise ParameterError(f"register_model: factory for {name!r} must be callable")
     MODELS[name] = factory
     return factory
-
-
-def take_keys(params, where, *, required=(), optional=()):
-    """Check a parameter table's keys: all required present, none unknown.
-
-    Parameters
-    ----------
-    params : dict
-        The table as read from the file.
-    where : str
-        File and key for messages.
-    required : sequence of str
-        Keys that must be present.
-    optional : sequence of str
-        Keys that may be present as well.
-
-    Returns
-    -------
-    dict
-        ``params`` itself.
-
-    Raises
-    ------
-    SystemFileError
-        Naming ``where``, the key and the allowed keys.
-    """
-    allowed = set(required) | set(optional)
-    unknown = sorted(set(params) - allowed)
-    if unknown:
-        raise SystemFileError(
-            f"{where}: unknown key '{unknown[0]}'; allowed keys: {', '.join(sorted(allowed))}"
-        )
-    missing = [k for k in required if k not in params]
-    if missing:
-        raise SystemFileError(f"{where}: missing key '{missing[0]}'")
-    return params
 
 
 def element_from_spec(spec, where="element", base_dir=None):

@@ -201,9 +201,11 @@ def design_closed_loop(result, name="closed_loop"):
 
 
 def _preset(name):
-    from .. import mounts
+    # from the defining modules: the mounts package resolves its moved names in io, so io imports below it
+    from ..mounts import active, hydraulic, nonlinear
 
-    return getattr(mounts, PRESET_NAMES[name])
+    attr = PRESET_NAMES[name]
+    return next(getattr(m, attr) for m in (hydraulic, active, nonlinear) if hasattr(m, attr))
 
 
 def _toml_kind(path):

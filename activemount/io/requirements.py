@@ -38,7 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import SystemFileError
-from .elements import take_keys
+from ._common import take_keys, wrap_errors
 from .files import read_toml
 
 __all__ = ["Requirements", "load_requirements", "requirements_from_dict", "REQUIREMENT_KEYS"]
@@ -59,6 +59,37 @@ class Requirements:
     """File the requirements were read from."""
 
 
+# The [[requirements]] tables of system and requirements files and the [[constraints]] of optimisation
+# files are read alike; sweep and optimisation files (activemount.io.specs) use these too.  The sweep
+# classes are imported on use: a system file without requirements does not load the sweep package.
+def _table_list(data, key, src, required=False):
+    v = data.get(key, [])
+    if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
+        raise SystemFileError(f"{src}: key '{key}' must be an array of tables ([[{key}]])")
+    if required and not v:
+        raise SystemFileError(f"{src}: missing key '{key}' (at least one [[{key}]] table)")
+    return v
+
+
+def _quantity(t, src, key, extra=()):
+    from ..sweep.quantities import Quantity
+
+    take_keys(t, f"{src}: key '{key}'", required=("quantity",), optional=("mode", "frequency_hz") + tuple(extra))
+    return wrap_errors(src, key, Quantity, name=t["quantity"], mode=t.get("mode"), frequency_hz=t.get("frequency_hz"))
+
+
+def _constraints(data, src, key):
+    from ..sweep.optimize import Constraint, check_constraint_set
+
+    out = []
+    for i, t in enumerate(_table_list(data, key, src)):
+        k = f"{key}[{i}]"
+        q = _quantity(t, src, k, extra=("lower", "upper"))
+        out.append(wrap_errors(src, k, Constraint, quantity=q, lower=t.get("lower"), upper=t.get("upper")))
+    wrap_errors(src, key, check_constraint_set, out)
+    return out
+
+
 def requirements_from_dict(data, source="<dict>"):
     """The requirements in a parsed file (the keys :data:`REQUIREMENT_KEYS` of ``data``).
 
@@ -75,8 +106,6 @@ def requirements_from_dict(data, source="<dict>"):
         ``None`` when ``data`` has neither key.
     """
     from ..sweep.quantities import StaticLoad
-    from .specs import _constraints
-    from .system import wrap_errors
 
     if not any(k in data for k in REQUIREMENT_KEYS):
         return None

@@ -69,33 +69,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import SystemFileError
-from ..sweep.optimize import Constraint, Objective, check_constraint_set
-from ..sweep.quantities import Quantity, StaticLoad, Variable
+from ..sweep.optimize import Objective
+from ..sweep.quantities import StaticLoad, Variable
 from ..sweep.robust import Tolerances
 from ..system.support import require_supported
-from .elements import take_keys
+from ._common import take_keys, wrap_errors
 from .files import as_path, read_toml
-from .system import load_system, wrap_errors
+from .requirements import _constraints, _quantity, _table_list
+from .system import load_system
 
 __all__ = ["OptimizationSpec", "SweepSpec", "load_optimization_spec", "load_sweep_spec"]
 
 _COMMON = ("system", "modes", "f_hz", "static", "description", "name")
-
-
-def _table_list(data, key, src, required=False):
-    v = data.get(key, [])
-    if not isinstance(v, list) or not all(isinstance(t, dict) for t in v):
-        raise SystemFileError(f"{src}: key '{key}' must be an array of tables ([[{key}]])")
-    if required and not v:
-        raise SystemFileError(f"{src}: missing key '{key}' (at least one [[{key}]] table)")
-    return v
-
-
-def _quantity(t, src, key, extra=()):
-    take_keys(t, f"{src}: key '{key}'", required=("quantity",), optional=("mode", "frequency_hz") + tuple(extra))
-    return wrap_errors(src, key, Quantity, name=t["quantity"], mode=t.get("mode"), frequency_hz=t.get("frequency_hz"))
-
-
 def _common(data, src, path):
     if "system" not in data:
         raise SystemFileError(f"{src}: missing key 'system' (path of the system file)")
@@ -123,17 +108,6 @@ def _common(data, src, path):
         variables.append(wrap_errors(src, key, Variable, mount=t["mount"], parameter=t["parameter"], lower=t["lower"],
                                upper=t["upper"], factors=t.get("factors")))
     return system, modes, f_hz, static, variables
-
-
-def _constraints(data, src, key):
-    out = []
-    for i, t in enumerate(_table_list(data, key, src)):
-        k = f"{key}[{i}]"
-        q = _quantity(t, src, k, extra=("lower", "upper"))
-        out.append(wrap_errors(src, k, Constraint, quantity=q, lower=t.get("lower"), upper=t.get("upper")))
-    wrap_errors(src, key, check_constraint_set, out)
-    return out
-
 
 @dataclass
 class OptimizationSpec:

@@ -51,17 +51,17 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import ParameterError, PlausibilityWarning, SystemFileError
+from ..errors import ParameterError, SystemFileError
 from ..mounts.elements import TabulatedElement, VoigtElement
 from ..system.geometry import AXIS_NAMES
 from ..system.model import Base, BaseFRF, Mount, MountingSystem, Powertrain
 from ..validation import check, check_text
-from .elements import MODELS, element_from_spec, take_keys
+from ._common import take_keys, wrap_errors
+from .elements import MODELS, element_from_spec
 from .files import atomic_output, read_toml
 
 __all__ = ["load_system", "system_from_dict", "wrap_errors", "system_to_dict", "write_system", "toml_text"]
@@ -104,43 +104,6 @@ def load_system(path):
 
 def _chk(src, key, value, **rules):
     return check(key, value, where=src, what="key", error=SystemFileError, **rules)
-
-
-def wrap_errors(src, key, fn, *args, **kwargs):
-    """Call ``fn``; a :class:`ParameterError` it raises becomes a :class:`SystemFileError` naming ``src``, ``key``.
-
-    A :class:`~activemount.errors.PlausibilityWarning` it gives is given again with ``src`` and ``key`` in front.
-
-    Parameters
-    ----------
-    src : str
-        The file (prefix of the message).
-    key : str
-        The key whose value ``fn`` validates.
-    fn : callable
-        Constructor or function to call.
-    *args, **kwargs
-        Its arguments.
-
-    Returns
-    -------
-    object
-        What ``fn`` returns.
-    """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", PlausibilityWarning)
-        try:
-            result = fn(*args, **kwargs)
-        except SystemFileError:
-            raise
-        except ParameterError as exc:
-            raise SystemFileError(f"{src}: key '{key}': {exc}") from None
-    for w in caught:
-        if issubclass(w.category, PlausibilityWarning) and not str(w.message).startswith(str(src)):
-            warnings.warn(f"{src}: key '{key}': {w.message}", w.category, stacklevel=3)
-        else:
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    return result
 
 
 def _base(spec, src, key):
