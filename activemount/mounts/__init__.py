@@ -32,8 +32,8 @@ _getattr, __dir__, __all__ = lazy_exports(__name__, {
 def __getattr__(name):
     # ACTIVE_PRESETS was the active part of the one preset table (deprecated, see presets.PRESETS).
     if name == "ACTIVE_PRESETS":
-        from .active import ActiveElement
-        from .presets import _deprecated_table
+        from ._preset_lookup import deprecated_table
+        from .active import _PRESETS
 
-        return _deprecated_table(__name__, "ACTIVE_PRESETS", ActiveElement)
+        return deprecated_table(__name__, "ACTIVE_PRESETS", _PRESETS)
     return _getattr(name)

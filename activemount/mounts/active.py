@@ -123,6 +123,8 @@ import numpy as np
 from ..deprecation import renamed_fields, take_renamed
 from ..errors import ParameterError
 from ..validation import check, checked_replace
+from . import hydraulic
+from ._preset_lookup import deprecated_table, find_preset
 from .elements import ELEMENT_INPUTS, ELEMENT_OUTPUT, Element, _ret, as_f_hz
 from .hydraulic import MOUNT_D, X_REF, HydraulicMount, hydraulic_dynamic_stiffness
 
@@ -740,9 +742,16 @@ driven piston's seal) at 7.5 kHz.  Actuator :data:`PIEZO_ACTUATOR` (80 um free s
 blocking force; representative).
 """
 
+# The active presets, collected with the others in activemount.mounts.presets.PRESETS.
+_PRESETS = {"active_mount_D": ACTIVE_MOUNT_D, "piezo_mount": PIEZO_MOUNT,
+            "piezo_mount_force_lever": PIEZO_MOUNT_FORCE_LEVER}
+
 
 def get_active_preset(name, cls=None, where=None):
-    """An active preset by name: ``presets.get_preset(name, kind=cls or ActiveElement, where=where)``.
+    """An active preset by name: the preset of :data:`activemount.mounts.presets.PRESETS` of kind ``cls``.
+
+    The same as ``presets.get_preset(name, kind=cls or ActiveElement, where=where)``,
+    except that a nonlinear preset's name is reported unknown rather than of another kind.
 
     Parameters
     ----------
@@ -763,15 +772,12 @@ def get_active_preset(name, cls=None, where=None):
     ParameterError
         Unknown name or a preset of another kind; the message lists the active presets.
     """
-    from .presets import get_preset
-
-    return get_preset(name, kind=cls or ActiveElement, where=where)
+    # the hydraulic presets too, so that a passive name is refused as one of another kind
+    return find_preset({**hydraulic._PRESETS, **_PRESETS}, name, kind=cls or ActiveElement, where=where)
 
 
 def __getattr__(name):
     # ACTIVE_PRESETS was the active part of the one preset table.
     if name == "ACTIVE_PRESETS":
-        from .presets import _deprecated_table
-
-        return _deprecated_table(__name__, "ACTIVE_PRESETS", ActiveElement)
+        return deprecated_table(__name__, "ACTIVE_PRESETS", _PRESETS)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -35,6 +35,7 @@ import scipy.optimize
 
 from ..errors import ParameterError
 from ..validation import check, checked_replace
+from ._preset_lookup import deprecated_table, find_preset
 from .elements import ELEMENT_INPUTS, ELEMENT_OUTPUT, Element, _ret, as_f_hz
 
 __all__ = [
@@ -497,10 +498,16 @@ has no notch (no local minimum below the static stiffness; the rubber's
 is ``None``.
 """
 
-def get_preset(name, where=None):
-    """A hydraulic preset by name: ``presets.get_preset(name, kind="hydraulic", where=where)``.
+# The hydraulic presets, collected with the others in activemount.mounts.presets.PRESETS.
+_PRESETS = {"mount_D": MOUNT_D, "mount_D_free": MOUNT_D_FREE, "mount_D_free_published": MOUNT_D_FREE_PUBLISHED}
 
-    The presets of every kind are in :data:`activemount.mounts.presets.PRESETS`.
+
+def get_preset(name, where=None):
+    """A hydraulic preset by name: the preset of :data:`activemount.mounts.presets.PRESETS` of kind ``"hydraulic"``.
+
+    The same as ``presets.get_preset(name, kind="hydraulic", where=where)``, except
+    that the name of a preset of another kind is reported unknown rather than of
+    another kind (this module knows the hydraulic presets only).
 
     Parameters
     ----------
@@ -519,15 +526,11 @@ def get_preset(name, where=None):
     ParameterError
         Unknown name or a preset of another kind; the message lists the hydraulic presets.
     """
-    from .presets import get_preset as _get_preset
-
-    return _get_preset(name, kind="hydraulic", where=where)
+    return find_preset(_PRESETS, name, kind="hydraulic", where=where)
 
 
 def __getattr__(name):
     # PRESETS of this module was the hydraulic part of the one preset table.
     if name == "PRESETS":
-        from .presets import _deprecated_table
-
-        return _deprecated_table(__name__, "PRESETS", "hydraulic")
+        return deprecated_table(__name__, "PRESETS", _PRESETS)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -16,22 +16,20 @@ from __future__ import annotations
 
 import dataclasses
 
-from ..deprecation import warn_renamed
 from ..errors import ParameterError
-from .active import ACTIVE_MOUNT_D, PIEZO_MOUNT, PIEZO_MOUNT_FORCE_LEVER
-from .hydraulic import FREE_DECOUPLER_AREA, FREE_DECOUPLER_DAMPING, MOUNT_D, MOUNT_D_FREE, MOUNT_D_FREE_PUBLISHED
+from . import active, hydraulic
+from ._preset_lookup import find_preset, matching_names, preset_kind
+from .hydraulic import FREE_DECOUPLER_AREA, FREE_DECOUPLER_DAMPING
 from .nonlinear import MOUNT_D_NONLINEAR
 
 __all__ = ["PRESETS", "NONLINEAR_COUNTERPARTS", "get_preset", "preset_names", "preset_kind", "nonlinear_counterpart"]
 
 #: Every named mount: name -> element.
 PRESETS = {
-    "mount_D": MOUNT_D,
-    "mount_D_free": MOUNT_D_FREE,
-    "mount_D_free_published": MOUNT_D_FREE_PUBLISHED,
-    "active_mount_D": ACTIVE_MOUNT_D,
-    "piezo_mount": PIEZO_MOUNT,
-    "piezo_mount_force_lever": PIEZO_MOUNT_FORCE_LEVER,
+    # mount_D, mount_D_free, mount_D_free_published: their module's lookup (hydraulic.get_preset) uses them too
+    **hydraulic._PRESETS,
+    # active_mount_D, piezo_mount, piezo_mount_force_lever (active.get_active_preset)
+    **active._PRESETS,
     "mount_D_nonlinear": MOUNT_D_NONLINEAR.with_fixed_decoupler(),
     "mount_D_free_nonlinear": MOUNT_D_NONLINEAR,
     # the representative decoupler of MOUNT_D_FREE in the nonlinear model
@@ -43,36 +41,6 @@ PRESETS = {
 #: Linear preset -> the preset of its nonlinear model (the same mount, same decoupler state).
 NONLINEAR_COUNTERPARTS = {"mount_D": "mount_D_nonlinear", "mount_D_free": "mount_D_free_decoupler_nonlinear",
                           "mount_D_free_published": "mount_D_free_nonlinear"}
-
-
-def preset_kind(element):
-    """The kind of a preset: its element's file model name (``element.model``), else its class name.
-
-    Parameters
-    ----------
-    element : Element
-        A preset element (or any element).
-
-    Returns
-    -------
-    str
-        E.g. ``"hydraulic"``, ``"active-hydraulic"`` or ``"hydraulic_nonlinear"``.
-    """
-    return getattr(element, "model", type(element).__name__)
-
-
-def _kinds(kind):
-    return kind if isinstance(kind, tuple) else (kind,)
-
-
-def _matches(element, kind):
-    if kind is None:
-        return True
-    return any(isinstance(element, k) if isinstance(k, type) else preset_kind(element) == k for k in _kinds(kind))
-
-
-def _describe(kind):
-    return " or ".join(k.__name__ if isinstance(k, type) else repr(k) for k in _kinds(kind))
 
 
 def preset_names(kind=None):
@@ -89,7 +57,7 @@ def preset_names(kind=None):
     list of str
         Names of :data:`PRESETS`, sorted.
     """
-    return sorted(n for n, e in PRESETS.items() if _matches(e, kind))
+    return matching_names(PRESETS, kind)
 
 
 def get_preset(name, kind=None, where=None):
@@ -115,15 +83,7 @@ def get_preset(name, kind=None, where=None):
         Unknown name, or a preset of another kind; the message lists the
         presets of the wanted kind.
     """
-    element = PRESETS.get(name) if isinstance(name, str) else None
-    if element is not None and _matches(element, kind):
-        return element
-    prefix = f"{where}: " if where else ""
-    known = ", ".join(f"{n} ({preset_kind(PRESETS[n])})" for n in preset_names(kind)) or "none"
-    msg = f"{prefix}preset {name!r} does not exist; known presets: {known}"
-    if element is not None:
-        msg += f"; {name!r} is of kind {preset_kind(element)!r}, not {_describe(kind)}"
-    raise ParameterError(msg)
+    return find_preset(PRESETS, name, kind, where)
 
 
 def nonlinear_counterpart(name, where=None):
@@ -153,8 +113,3 @@ def nonlinear_counterpart(name, where=None):
     raise ParameterError(f"{prefix}preset {name!r} has no nonlinear counterpart; available: "
                          f"{', '.join(sorted(NONLINEAR_COUNTERPARTS))}")
 
-
-def _deprecated_table(module, old, kind):
-    """The presets of one kind, for the former per-module tables (``hydraulic.PRESETS``, ``ACTIVE_PRESETS``)."""
-    warn_renamed(old, "activemount.mounts.presets.PRESETS", module, "name", stacklevel=4)
-    return {n: PRESETS[n] for n in preset_names(kind)}

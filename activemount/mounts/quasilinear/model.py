@@ -44,17 +44,14 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...errors import ClampWarning, ParameterError
+from ...results import Result
 from ...validation import check
 from ..elements import _ret, as_f_hz
 from ..hydraulic import HydraulicMount
-
-if TYPE_CHECKING:
-    from .report import QuasiLinearFit
 
 __all__ = [
     "QuasiLinearMount",
@@ -145,8 +142,10 @@ class QuasiLinearMount:
     ``k_r, k_1, k_2`` (N/m), ``b_r, b_i[, b_d]`` (N s/m), ``m_i[, m_d]`` (kg); all > 0."""
     A_r: float | None = None
     """Effective piston area in m^2 (> 0) when known; ``None``: fluid parameters unknown."""
-    fit: QuasiLinearFit | None = field(default=None, repr=False, compare=False)
-    """The estimation that produced this mount, or ``None``."""
+    # typed by the result base class: the report module builds on this one
+    fit: Result | None = field(default=None, repr=False, compare=False)
+    """The estimation that produced this mount (a :class:`~activemount.mounts.quasilinear.report.QuasiLinearFit`),
+    or ``None``."""
 
     model = "quasilinear"
 
