@@ -35,6 +35,7 @@ import scipy.optimize
 from ..errors import ParameterError
 from ..results import Result, json_safe
 from ..validation import check
+from ._statespace import abcd, freqresp
 from .loop import close_loop
 from .plant import EFFORT_PREFIX
 
@@ -59,13 +60,6 @@ def _band_key(b):
 
 def _db(num, den):
     return 10 * np.log10(np.maximum(num, _TINY) / np.maximum(den, _TINY))
-
-
-def _abcd(sys):
-    n = sys.nstates
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, sys.ninputs),
-            np.asarray(sys.C, float).reshape(sys.noutputs, n),
-            np.asarray(sys.D, float).reshape(sys.noutputs, sys.ninputs))
 
 
 # ------------------------------------------------------------------ result
@@ -284,7 +278,7 @@ def _loop(result, ins, outs, monitors=()):
     else:  # a partitioned problem: the scaled plant [w, u] -> [z, y] is the plant, named
         plant, K, d = gp.P, gp.scale_controller(result.controller), None
     cl = close_loop(plant, K, inputs=ins, outputs=outs + list(gp.u) + list(monitors), state_scale=d)
-    A, B, C, D = _abcd(plant)
+    A, B, C, D = abcd(plant)
     if d is not None:
         A, B, C = A * (1 / d)[:, None] * d[None, :], B / d[:, None], C * d[None, :]
     labels_in, labels_out = list(plant.input_labels), list(plant.output_labels)
@@ -292,14 +286,12 @@ def _loop(result, ins, outs, monitors=()):
     nu = len(gp.u)
     ol = (A, B[:, iw], np.vstack([C[io], np.zeros((nu, A.shape[0]))]), np.vstack([D[np.ix_(io, iw)],
                                                                               np.zeros((nu, len(iw)))]))
-    return ol, _abcd(cl)
+    return ol, abcd(cl)
 
 
 def _responses(sys, f_hz, scale_in):
     """``(output, input, frequency)`` complex responses of ``(A, B, C, D)`` times the input amplitudes."""
-    from .result import _freqresp
-
-    H = _freqresp(*sys, 2 * np.pi * np.asarray(f_hz, float))
+    H = freqresp(*sys, 2 * np.pi * np.asarray(f_hz, float))
     return np.moveaxis(H, 0, -1) * scale_in[None, :, None]
 
 

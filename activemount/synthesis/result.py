@@ -27,6 +27,7 @@ import scipy.optimize
 from ..deprecation import deprecated_alias, warn_renamed
 from ..errors import NormMismatchWarning, SynthesisError
 from ..results import Result, json_safe
+from ._statespace import abcd, freqresp
 from .evaluation import AMPLIFICATION_BAND_HZ, TORQUE_NM, ClosedLoopEvaluation, evaluate_design
 from .plant import _ss, lower_lft
 
@@ -47,13 +48,6 @@ CLAIM_RTOL = 0.01
 GRID_RTOL = 0.005
 
 
-def _abcd(sys):
-    n = sys.nstates
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, sys.ninputs),
-            np.asarray(sys.C, float).reshape(sys.noutputs, n),
-            np.asarray(sys.D, float).reshape(sys.noutputs, sys.ninputs))
-
-
 def is_stable(sys, rtol=1e-12):
     """True if every pole has ``Re < -rtol * max(1, |pole|)`` (continuous time).
 
@@ -68,35 +62,15 @@ def is_stable(sys, rtol=1e-12):
     -------
     bool
     """
-    A = _abcd(sys)[0]
+    A = abcd(sys)[0]
     if A.size == 0:
         return True
     lam = np.linalg.eigvals(A)
     return bool(np.all(lam.real < -rtol * np.maximum(1.0, np.abs(lam))))
 
 
-def _freqresp(A, B, C, D, w, chunk=256):
-    """``C (jwI - A)^-1 B + D`` for each ``w`` (rad/s), shape ``(len(w), p, m)``."""
-    w = np.atleast_1d(np.asarray(w, float))
-    n = A.shape[0]
-    out = np.empty((w.size, C.shape[0], B.shape[1]), complex)
-    if n == 0:
-        out[:] = D
-        return out
-    # Hessenberg form: the same transfer function, better conditioned solves.
-    H, Q = scipy.linalg.hessenberg(A, calc_q=True)
-    Bq, Cq = Q.T @ B, C @ Q
-    eye = np.eye(n)
-    for k in range(0, w.size, chunk):
-        ww = w[k:k + chunk]
-        M = 1j * ww[:, None, None] * eye[None] - H[None]
-        X = np.linalg.solve(M, np.broadcast_to(Bq, (ww.size,) + Bq.shape))
-        out[k:k + chunk] = Cq[None] @ X + D[None]
-    return out
-
-
 def _sigma_max(A, B, C, D, w):
-    H = _freqresp(A, B, C, D, w)
+    H = freqresp(A, B, C, D, w)
     return np.linalg.norm(H, ord=2, axis=(1, 2))
 
 
@@ -119,7 +93,7 @@ def grid_hinf_norm(sys, points=4000):
     norm : float
     peak_hz : float
     """
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = abcd(sys)
     if A.size == 0:
         return float(np.linalg.norm(D, 2)), 0.0
     lam = np.linalg.eigvals(A)
@@ -171,7 +145,7 @@ def hinf_norm(sys, *, timeout_s=30.0, return_details=False):
     if not is_stable(sys):
         det = dict(hamiltonian=np.inf, grid=np.inf, peak_hz=np.nan)
         return (np.inf, det) if return_details else np.inf
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = abcd(sys)
     grid, peak_hz = grid_hinf_norm(sys)
     if A.size:
         ham, wpk = run_bounded(_ab13dd, (A, B, C, D), timeout_s=timeout_s, routine="slycot ab13dd (H-inf norm)")
@@ -204,7 +178,7 @@ def h2_norm(sys, return_details=False):
     details : dict, only with ``return_details``
         ``{"controllability": ..., "observability": ...}``.
     """
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = abcd(sys)
     if not is_stable(sys) or np.any(np.abs(D) > 0):
         det = dict(controllability=np.inf, observability=np.inf)
         return (np.inf, det) if return_details else np.inf
@@ -390,7 +364,7 @@ def _margins(gp, K):
     # then brought to physical input units: L = S_u L_s S_u^-1.
     b = gp.blocks(scaled=True)
     Gs = _ss(b["A"], b["B2"], b["C2"], b["D22"], gp.u, gp.y)
-    A, B, C, D = _abcd(-(gp.scale_controller(K) * Gs))
+    A, B, C, D = abcd(-(gp.scale_controller(K) * Gs))
     Su, Sui = np.diag(gp.u_scale), np.diag(1.0 / gp.u_scale)
     L = _ss(A, B @ Sui, Su @ C, Su @ D @ Sui, gp.u, gp.u)
     lam = np.linalg.eigvals(A) if A.size else np.array([1.0])

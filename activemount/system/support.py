@@ -198,9 +198,9 @@ def require_supported(system, what="analysis"):
     FreeBodyError
         Naming the free directions.
     """
-    from .model import MountingSystem
-
-    if not isinstance(system, MountingSystem):
+    # What the checks read of a system, not an isinstance test: the model module calls this one, and its
+    # analyses (modes, frf) import this module, not the model.
+    if not (hasattr(system, "powertrain") and callable(getattr(system, "matrices", None))):
         raise ParameterError(f"{what}: parameter 'system' = {system!r:.60} violates the rule: must be a MountingSystem")
     cache = system.__dict__.setdefault("_support_cache", {})
     if "free" not in cache:
