@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from ._version import __version__
 from .errors import ActiveMountError, ParameterError, StudyOutputError
 from .io.outputs import OutputFolder
 from .io.shipped import display_path, is_installed_copy, resolve_system, shipped_dir, source_note

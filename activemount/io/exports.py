@@ -25,6 +25,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .._version import __version__
 from ..errors import NotRealizableError, ParameterError, SystemFileError
 
 # The signal-unit and version helpers below serve the FMU and .mat writers; they are not public API.
@@ -99,12 +100,12 @@ def _match(name, element):
 def package_version():
     """activemount's version, for the files it writes.
 
-    Read from the root package, which Python initialised before this module:
-    an attribute of it, not an import of the application layer.
+    Returns
+    -------
+    str
+        :data:`activemount._version.__version__`.
     """
-    import sys
-
-    return sys.modules[__name__.split(".", 1)[0]].__version__
+    return __version__
 
 
 def signal_unit(name, element=False):
@@ -200,9 +201,11 @@ def design_closed_loop(result, name="closed_loop"):
 
 
 def _preset(name):
-    from .. import mounts
+    # from the defining modules: the mounts package resolves its moved names in io, so io imports below it
+    from ..mounts import active, hydraulic, nonlinear
 
-    return getattr(mounts, PRESET_NAMES[name])
+    attr = PRESET_NAMES[name]
+    return next(getattr(m, attr) for m in (hydraulic, active, nonlinear) if hasattr(m, attr))
 
 
 def _toml_kind(path):
