@@ -64,7 +64,7 @@ __all__ = ["run_study", "StudyResult", "StudySettings", "Progress", "StudyOutput
 #: JSON schema of ``results.json``.
 SCHEMA_PATH = Path(__file__).resolve().parent / "data" / "study_results.schema.json"
 #: Version of the ``results.json`` layout (the schema's ``schema_version``).
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 #: Band (Hz) of the active-control comparison when none is given and the designs do not share one.
 DEFAULT_BAND_HZ = (5.0, 50.0)
 #: Engine speeds of the engine-order section: lowest and highest (rpm) and the number of speeds.

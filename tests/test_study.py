@@ -855,3 +855,23 @@ def test_a_study_of_the_installed_copy_says_so_and_how_to_edit(default_study, tm
     assert str(pkg) not in out and str(tmp_path) not in out
     # the same physics as the checkout's file
     assert data["static_deflection"] == default_study.results["static_deflection"]
+
+
+def test_the_stroke_limit_keeps_one_name_from_the_system_file_to_the_report(tmp_path):
+    # the system file's stroke_limit_m is the actuator's, the limits', every comparison line's and the report's
+    from activemount.active import compare_active_control
+    from activemount.report import _limit_words, _strokes
+
+    text = DEFAULT.read_text().replace('preset = "active_mount_D"\n',
+                                       'preset = "active_mount_D"\nactuator = {stroke_limit_m = 0.7e-3}\n', 1)
+    path = tmp_path / "system.toml"
+    path.write_text(text)
+    system = am.load_system(path)
+    element = system.elements[dict(system.active_inputs)["engine_u"]]
+    assert element.stroke_limit_m == element.actuator.stroke_limit_m == 0.7e-3  # exact: the value of the file
+    comparison = compare_active_control(system, [], objective=FOUR, band_hz=(15.0, 50.0)).to_dict()
+    assert [lim["stroke_limit_m"] for lim in comparison["limits"]] == [0.7e-3]  # exact, as above
+    bound = next(ln for ln in comparison["lines"] if ln["kind"] == "bound")
+    assert bound["stroke_limit_m"] == {"engine_u": 0.7e-3}  # exact, as above
+    assert "engine_u: stroke 0.7 mm" in _limit_words(comparison["limits"])
+    assert _strokes(bound).endswith("/ 0.7")  # the table cell: peak stroke / stroke limit, mm
