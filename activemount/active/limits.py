@@ -214,7 +214,7 @@ def actuator_limits(system, limits="device", *, static_torque_nm=0.0):
         ``None``: no limit at all.  A dict overrides the device values for
         every input (keys ``stroke_limit_m``, ``force_limit_n`` (``None`` removes
         the limit), ``cavitation`` (bool), ``min_pressure_limit_pa`` (absolute,
-        Pa); the former keys ``stroke_m``, ``peak_force_n`` and
+        Pa); the deprecated keys ``stroke_m``, ``peak_force_n`` and
         ``min_pressure_pa`` are deprecated) or,
         under an input's name, for that input only.
     static_torque_nm : float

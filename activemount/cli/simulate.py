@@ -30,7 +30,7 @@ def add_parser(sub):
     p.add_argument("--rise-time-s", type=float, default=0.01, help="step transition time, s (default 0.01)")
     p.add_argument("--mean-mm", type=float, default=0.0, help="mean displacement of the sinusoid, mm")
     p.add_argument("--t-end-s", type=float, default=None, help="end time, s (default 0.6 s, or the profile's end)")
-    # former name of --t-end-s, accepted with a deprecation warning and not listed
+    # deprecated name of --t-end-s, accepted with a deprecation warning and not listed
     p.add_argument("--t-end", dest="t_end_deprecated", type=float, default=None, help=argparse.SUPPRESS)
     p.add_argument("--dt", type=float, default=None, help="output sampling interval, s")
     p.add_argument("--rtol", type=float, default=1e-5, help="relative tolerance (nonlinear model)")
@@ -57,7 +57,7 @@ def _model(args, x0):
 
 
 def _t_end_s(args):
-    """``--t-end-s``, or its former name ``--t-end`` (deprecated); both given is an error."""
+    """``--t-end-s``, or its deprecated name ``--t-end`` (deprecated); both given is an error."""
     from ..deprecation import take_renamed
 
     given = {k: v for k, v in (("--t-end", args.t_end_deprecated), ("--t-end-s", args.t_end_s)) if v is not None}

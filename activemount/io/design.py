@@ -3,7 +3,7 @@
 Schema (paths relative to the design file)::
 
     name = "SDOF active mount, H-infinity"      # optional, default: file stem
-    norm = "hinf"                               # "hinf" | "h2" | "lqg" (formerly key 'objective')
+    norm = "hinf"                               # "hinf" | "h2" | "lqg" (deprecated key: 'objective')
     method = "auto"                             # "riccati" | "lmi" | "auto" (lqg: riccati)
     band_hz = [5.0, 50.0]                       # design band of the evaluation
     timeout_s = 60.0                            # optional bound of the whole design (every solver call)
@@ -77,7 +77,7 @@ __all__ = [
 ]
 
 #: Key ``norm`` of a design file, the closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or ``"lqg"``
-#: (the H2 norm of the LQG cost).  Formerly ``OBJECTIVES`` (a deprecated name now).
+#: (the H2 norm of the LQG cost).  ``OBJECTIVES`` is its deprecated name.
 NORMS = ("hinf", "h2", "lqg")
 #: Former keys of a design file, still read with a DeprecationWarning naming the file: old -> new.
 _RENAMED_KEYS = {"objective": "norm"}
@@ -368,7 +368,7 @@ class Design:
     """Name of the design (key ``name``, default the file stem)."""
     norm: str
     """The closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or ``"lqg"`` (the H2 norm of the LQG
-    cost); :data:`NORMS`.  Formerly ``objective`` (a deprecated alias now)."""
+    cost); :data:`NORMS`.  ``objective`` is its deprecated alias."""
     method: str
     """Synthesis route: ``"riccati"``, ``"lmi"`` or ``"auto"``."""
     band_hz: tuple
@@ -624,5 +624,5 @@ def run_design(path):
     return load_design(path).run()
 
 
-#: Former names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
+#: Deprecated names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
 __getattr__ = moved_getattr(__name__)

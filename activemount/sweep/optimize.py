@@ -69,7 +69,10 @@ VERIFY_MARGIN = 1e-4
 
 @dataclass(frozen=True)
 class Goal:
-    """A goal of the layout optimiser: minimise, maximise, or bring a quantity to a target (formerly ``Objective``)."""
+    """A goal of the layout optimiser: minimise, maximise, or bring a quantity to a target.
+
+    ``Objective`` is its deprecated name.
+    """
 
     quantity: Quantity
     """What to optimise."""
@@ -513,7 +516,7 @@ class ParetoFront(Result):
     Attributes
     ----------
     goals : list of Goal
-        The two goals (formerly ``objectives``).
+        The two goals (``objectives`` is its deprecated name).
     values : ndarray (n_points, 2)
         The goals' quantities (their own units) along the front.
     x : ndarray (n_points, n_var)
@@ -535,8 +538,8 @@ class ParetoFront(Result):
         return "\n".join(lines)
 
     def to_dict(self):
-        """Goal labels, values, variables and feasibility of every point, as JSON data (key ``goals``, formerly
-        ``objectives``)."""
+        """Goal labels, values, variables and feasibility of every point, as JSON data (key ``goals``;
+        ``objectives`` still reads, deprecated)."""
         return RenamedKeyDict(json_safe(dict(goals=[o.label for o in self.goals], values=self.values,
                                              x=self.x, feasible=self.feasible)),
                               {"objectives": "goals"}, "ParetoFront.to_dict")
@@ -559,7 +562,8 @@ class LayoutResult(Result):
     x, x_initial : ndarray (n_var,)
         Best and initial variable values (physical units).
     goal_values : dict
-        Each goal's quantity (own unit) at the best point, by quantity key (formerly ``objective_values``).
+        Each goal's quantity (own unit) at the best point, by quantity key (``objective_values`` is its
+        deprecated name).
     constraint_values : dict
         Constrained quantity at the best point, by quantity key.
     feasible : bool
@@ -570,7 +574,7 @@ class LayoutResult(Result):
     runs : list of dict
         Every local run (start, normalised goal value, max violation, success, message).
     goals : list of Goal
-        What was optimised (formerly ``objectives``).
+        What was optimised (``objectives`` is its deprecated name).
     constraints : list of Constraint
         The requirements imposed.
     pareto : ParetoFront or None
@@ -742,8 +746,8 @@ def optimize_layout(system, variables, goals, constraints=(), *, kind="real", st
         Rigid base.  Non-Voigt elements keep their rates at ``f_hz`` (static by default) and cannot be variables.
     variables : sequence of Variable
     goals : Goal or sequence of one or two
-        What to minimise, maximise or bring to a target (formerly
-        ``objectives``).  Two goals produce a Pareto front
+        What to minimise, maximise or bring to a target (``objectives``
+        is its deprecated name).  Two goals produce a Pareto front
         (``result.pareto``); the returned best point is then the first
         goal's optimum.
     constraints : sequence of Constraint
@@ -907,5 +911,5 @@ def _optimize_layout(system, variables, goals, constraints, *, kind, static, f_h
         study_checks=checks, verify_error=verify_error, verify_rounds=rounds, verify_s=t_verify, basis=basis)
 
 
-#: Former names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
+#: Deprecated names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
 __getattr__ = moved_getattr(__name__)

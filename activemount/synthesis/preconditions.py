@@ -43,7 +43,7 @@ RANK_RTOL = 1e-9
 #: An eigenvalue ``lam`` counts as on the imaginary axis if ``|Re lam| <= AXIS_RTOL * max(1, |lam|)``.
 AXIS_RTOL = 1e-8
 #: Closed-loop norms whose preconditions are known: ``"hinf"`` (H-infinity), ``"h2"``, ``"lqg"`` (the H2 norm of
-#: the LQG cost).  Formerly ``OBJECTIVES`` (a deprecated name now).
+#: the LQG cost).  ``OBJECTIVES`` is its deprecated name.
 NORMS = ("hinf", "h2", "lqg")
 
 
@@ -102,7 +102,7 @@ def check_preconditions(gp, norm="hinf", *, rtol=RANK_RTOL):
     norm : {"hinf", "h2", "lqg"}
         The closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or
         ``"lqg"`` (the H2 norm of the LQG cost).  ``"h2"`` and ``"lqg"`` also
-        require ``D11 = 0``.  Formerly ``objective`` (deprecated).
+        require ``D11 = 0``.  ``objective`` is its deprecated name.
     rtol : float
         Relative rank tolerance.
 
@@ -201,5 +201,5 @@ def _axis_zero_check(lam, M_of, rtol, what, why):
                 f"{what} loses rank at {_fmt_s(l_axis)}: a zero on the imaginary axis; {why}")
 
 
-#: Former names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
+#: Deprecated names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.
 __getattr__ = moved_getattr(__name__)

@@ -218,7 +218,7 @@ class DesignResult(Result):
     """Number of control inputs (controller outputs)."""
     norm: str
     """The closed-loop norm minimised: ``"hinf"`` (H-infinity), ``"h2"``, or ``"lqg"`` (the H2 norm of the LQG
-    cost).  Formerly ``objective`` (a deprecated alias now)."""
+    cost).  ``objective`` is its deprecated alias."""
     method: str
     """``"riccati"`` or ``"lmi"`` (the one that produced the controller)."""
     achieved_norm: float

@@ -52,7 +52,7 @@ def prepare(P, nmeas, ncon, norm, scaling="auto"):
     norm : {"hinf", "h2", "lqg"}
         The closed-loop norm minimised (``"hinf"`` H-infinity, ``"h2"``, or
         ``"lqg"`` the H2 norm of the LQG cost): which preconditions are
-        checked.  Formerly ``objective`` (deprecated).
+        checked.  ``objective`` is its deprecated name.
     scaling : {"auto", "none"}
         Numerical scaling of a plain ``StateSpace``.
 
