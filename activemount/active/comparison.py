@@ -200,6 +200,31 @@ class ActiveControlComparison(Result):
         return plot_active_comparison(self, ax=ax)
 
 
+def _implementation_details(design, ev):
+    """A controller line's loop: ``"continuous"``, or ``"sampled"`` with the implementation's rate, delay, states
+    and the continuous design's band reduction beside it."""
+    impl = getattr(design, "implementation_result", None)
+    if ev.sample_rate_hz is None or impl is None:
+        return dict(loop="continuous")
+    cont = design.evaluate(f_hz=ev.f_hz, outputs=ev.objective, inputs=ev.inputs, bands_hz=ev.bands_hz,
+                           input_amplitude=ev.input_amplitude, torque_nm=ev.torque_nm,
+                           amplification_band_hz=ev.amplification_band_hz, device=None, loop="continuous")
+    b = ev.bands_hz[0]
+    return dict(loop="sampled", sample_rate_hz=impl.sample_rate_hz, delay_samples=impl.delay_samples,
+                implementation_states=impl.order, continuous_reduction_db=float(cont.band_reduction_db[b]),
+                continuous_worst_amplification_db=float(cont.worst_amplification_db))
+
+
+def _implementation_note(design, ev):
+    """The sentence saying that a controller line is its discrete implementation on the sampled loop."""
+    impl = getattr(design, "implementation_result", None)
+    if ev.sample_rate_hz is None or impl is None:
+        return None
+    return (f"{design.name}: judged as its discrete implementation ({impl.order} states, {impl.sample_rate_hz:g} Hz, "
+            f"{impl.delay_samples} sample(s) of computation delay) on the plant sampled with a zero-order hold; the "
+            "continuous controller's figures are in the line's details")
+
+
 def compare_active_control(system, designs, *, objective, band_hz, torque_nm=100.0, static_torque_nm=0.0,
                            amplification_band_hz=AMPLIFICATION_BAND_HZ, labels=None, same_as=None, device=None):
     """Passive, the bound within the limits and every controller, on one objective and one band.
@@ -283,6 +308,9 @@ def compare_active_control(system, designs, *, objective, band_hz, torque_nm=100
         ev = d.evaluate(f_hz=fw, outputs=objective, inputs=["T"], bands_hz=[band], input_amplitude={"T": T0},
                         torque_nm=T0, amplification_band_hz=wide, device=device)
         peak, where, cav, lim = _check_figures(ev.actuator_check)
+        impl = _implementation_note(d, ev)
+        if impl:
+            notes.append(impl)
         U = np.array([ev.actuator[ev.controls.index(u), 0, :] if u in ev.controls else np.zeros(fw.size)
                       for u in acts])
         x_A = Hx[:, 0, :] * T0 + np.einsum("xuf,uf->xf", Hx[:, 1:, :], U)
@@ -297,7 +325,8 @@ def compare_active_control(system, designs, *, objective, band_hz, torque_nm=100
             amplification_f_hz=fw, amplification_db=_db(cost, cost_passive), stroke_f_hz=fw,
             stroke_m={u: np.abs(x_A[j]) for j, u in enumerate(acts)},
             details=dict(design=d.name, norm=d.norm, method=d.method,
-                         bound_own_stroke_db=bd.get("own_stroke_db"), gap_own_stroke_db=bd.get("gap_own_db"))))
+                         bound_own_stroke_db=bd.get("own_stroke_db"), gap_own_stroke_db=bd.get("gap_own_db"),
+                         **_implementation_details(d, ev))))
     return ActiveControlComparison(system=system.name, objective=objective, band_hz=band, torque_nm=T0,
                                    amplification_band_hz=wide, lines=lines,
                                    limits=[li.to_dict() for li in bound.limits], unconstrained=json_safe(unconstrained),

@@ -38,6 +38,12 @@ Schema (paths relative to the design file)::
     solver = "CLARABEL"                         # cvxpy solver of the LMI route
     scaling = "auto"                            # "auto" | "none"
 
+    [implementation]                            # optional: the discrete controller an ECU runs
+    sample_rate_hz = 2000.0                     # >= 2 x the top of band_hz (default 2000)
+    delay_samples = 1                           # computation delay, integer >= 0 (default 1)
+    order = 10                                  # reduced controller's states (>= its unstable part, >= 1)
+    # reduction_tol = 1e-4                      #   or: discard Hankel singular values below tol x the largest
+
 A weight is a number or a table ``{gain, zeros_hz, poles_hz, zero_pairs,
 pole_pairs}`` meaning ``W(s) = gain * prod(1 + s/wz) prod(s^2/wn^2 + 2 zeta
 s/wn + 1) / (same over the poles)`` with ``w = 2 pi f``; pairs are
@@ -82,7 +88,7 @@ NORMS = ("hinf", "h2", "lqg")
 #: Former keys of a design file, still read with a DeprecationWarning naming the file: old -> new.
 _RENAMED_KEYS = {"objective": "norm"}
 _TOP_KEYS = {"name", "norm", "method", "band_hz", "timeout_s", "plant", "system", "factory",
-             "plant_options", "signals", "weights", "noise", "options"}
+             "plant_options", "signals", "weights", "noise", "options", "implementation"}
 _OPTION_KEYS = {"routine", "solver", "scaling", "rel_tol", "backoff"}
 _WEIGHT_KEYS = {"gain", "zeros_hz", "poles_hz", "zero_pairs", "pole_pairs"}
 #: Highest corner frequency of a weight (Hz): the plausible frequency range's top (overflow beyond it).
@@ -90,6 +96,7 @@ MAX_WEIGHT_HZ = 1e9
 #: Smallest weight gain magnitude (and 1 / the largest): beyond 1e+-15 the scaled problem loses every digit.
 MIN_WEIGHT_GAIN = 1e-15
 _HIGH_PASS_KEYS = {"high_pass_hz", "zeta", "gain", "floor"}
+_IMPLEMENTATION_KEYS = ("sample_rate_hz", "delay_samples", "order", "reduction_tol")
 
 #: Plant sources by name: ``loader(options, system_path, where) -> control.StateSpace``.
 PLANT_SOURCES = {}
@@ -392,6 +399,9 @@ class Design:
     """Measurement name -> sensor-noise weight, in the measurement's unit."""
     options: dict = field(default_factory=dict)
     """Solver options (table ``[options]``: ``routine``, ``solver``, ``scaling``, ``rel_tol``, ``backoff``)."""
+    implementation: dict | None = None
+    """Table ``[implementation]``: ``sample_rate_hz`` (Hz), ``delay_samples`` (samples), ``order`` (states) or
+    ``reduction_tol`` (relative Hankel tolerance); ``None`` without the table (a continuous design only)."""
     _system: object = field(default=None, repr=False, compare=False)
     """The loaded system of a ``plant = "system"`` design (cached by :meth:`system`)."""
 
@@ -471,6 +481,11 @@ class Design:
         from ..synthesis.linear_quadratic import lqg
         from ..synthesis.synthesize import h2, hinf
 
+        impl = self.implementation
+        own_device = plant is None
+        if impl is not None:
+            plant = self.plant() if plant is None else plant
+            physical, plant = plant, self._delayed(plant)
         with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):
             gp = self.generalized_plant(plant)
             common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
@@ -489,8 +504,29 @@ class Design:
                 if str(exc).startswith(str(self.path)):
                     raise
                 raise type(exc)(f"{self.path}: {exc}") from None
-        res.device = self.device() if plant is None else device
+        res.device = self.device() if own_device else device
+        if impl is not None:
+            self._implement(res, physical)
         return res
+
+    def _delayed(self, plant):
+        """The plant the synthesis sees with an ``[implementation]``: the sampled loop's delay on the actuators."""
+        from ..synthesis.implementation import delay_inputs, effective_delay_s
+
+        tau = effective_delay_s(self.implementation["sample_rate_hz"], self.implementation["delay_samples"])
+        return delay_inputs(plant, self.signals["u"], tau)
+
+    def _implement(self, res, physical):
+        """Reduce and discretise the controller, judge the sampled loop (``res.implementation``)."""
+        from ..synthesis.implementation import implement_design
+
+        impl = self.implementation
+        try:
+            implement_design(res, physical, sample_rate_hz=impl["sample_rate_hz"],
+                             delay_samples=impl["delay_samples"], order=impl.get("order"),
+                             reduction_tol=impl.get("reduction_tol"), where=f"{self.path}: [implementation]")
+        except ParameterError as exc:
+            raise SystemFileError(str(exc)) from None
 
 
 def load_design(path):
@@ -604,9 +640,44 @@ def load_design(path):
     if not isinstance(opts, dict) or set(opts) - _OPTION_KEYS:
         bad = sorted(set(opts) - _OPTION_KEYS) if isinstance(opts, dict) else opts
         raise SystemFileError(f"{where}: [options] has unknown key(s) {bad}; allowed {sorted(_OPTION_KEYS)}")
+    implementation = _implementation(spec, where, band)
     return Design(path=path, name=name, norm=norm, method=method, band_hz=(float(band[0]), float(band[1])),
                   timeout_s=float(timeout), plant_source=source, system_path=system_path, plant_options=popts,
-                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts))
+                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts),
+                  implementation=implementation)
+
+
+def _implementation(spec, where, band):
+    """The ``[implementation]`` table, checked (``None`` when absent)."""
+    from ..synthesis.implementation import DEFAULT_DELAY_SAMPLES, DEFAULT_SAMPLE_RATE_HZ
+
+    if "implementation" not in spec:
+        return None
+    tab = spec["implementation"]
+    if not isinstance(tab, dict):
+        raise SystemFileError(f"{where}: key 'implementation' must be a table [implementation]")
+    w = f"{where}: [implementation]"
+    take_keys(dict(tab), w, optional=_IMPLEMENTATION_KEYS)
+    top = float(band[1])
+    fs = _number(tab, "sample_rate_hz", w, f"must be a number >= 2 x the top of band_hz ({2 * top:g} Hz: the "
+                 "band must lie below the Nyquist frequency)", lambda v: v >= 2 * top, default=DEFAULT_SAMPLE_RATE_HZ)
+    out = dict(sample_rate_hz=fs)
+    for key, default, rule in (("delay_samples", DEFAULT_DELAY_SAMPLES, "must be an integer >= 0 (samples of "
+                                "computation delay)", ), ("order", None, "must be an integer >= 1 (states of the "
+                                                          "reduced controller)")):
+        v = tab.get(key, default)
+        if v is None:
+            continue
+        lowest = 0 if key == "delay_samples" else 1
+        if isinstance(v, bool) or not isinstance(v, int) or v < lowest:
+            raise SystemFileError(f"{w}: key '{key}' = {v!r} violates the rule: {rule}")
+        out[key] = int(v)
+    if "reduction_tol" in tab:
+        if "order" in tab:
+            raise SystemFileError(f"{w}: keys 'order' and 'reduction_tol' both given; give one")
+        out["reduction_tol"] = _number(tab, "reduction_tol", w, "must be a number with 0 < tol < 1 (relative to "
+                                       "the largest Hankel singular value)", lambda v: 0 < v < 1)
+    return out
 
 
 def run_design(path):

@@ -19,7 +19,10 @@ from ..deprecation import moved_names
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".evaluation": ["evaluate_design"],
-    ".loop": ["close_loop", "controller_signals"],
+    ".implementation": ["ImplementationResult", "ReducedController", "delay_inputs", "discretize_controller",
+                        "effective_delay_s", "hankel_singular_values", "implement_design", "pade_delay",
+                        "reduce_controller", "sampled_loop", "sampled_margins", "sampled_plant"],
+    ".loop": ["close_loop", "controller_signals", "loop_margins"],
     ".linear_quadratic": ["lqg"],
     ".plant": ["GeneralizedPlant", "as_generalized_plant", "generalized_plant", "lower_lft"],
     ".preconditions": ["check_preconditions"],

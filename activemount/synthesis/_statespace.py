@@ -30,8 +30,8 @@ def abcd(sys):
             np.asarray(sys.D, float).reshape(sys.noutputs, sys.ninputs))
 
 
-def freqresp(A, B, C, D, w, chunk=256):
-    """``C (jwI - A)^-1 B + D`` for each ``w`` (rad/s), shape ``(len(w), p, m)``.
+def freqresp(A, B, C, D, w, chunk=256, dt=None):
+    """``C (jwI - A)^-1 B + D`` for each ``w`` (rad/s), shape ``(len(w), p, m)``; discrete at ``z = exp(jw dt)``.
 
     Parameters
     ----------
@@ -41,6 +41,8 @@ def freqresp(A, B, C, D, w, chunk=256):
         Angular frequencies, rad/s.
     chunk : int
         Frequencies solved together (bounds the memory of one batched solve).
+    dt : float, optional
+        Sample time (s) of a discrete system: ``C (zI - A)^-1 B + D`` at ``z = exp(j w dt)``.
 
     Returns
     -------
@@ -59,7 +61,8 @@ def freqresp(A, B, C, D, w, chunk=256):
     eye = np.eye(n)
     for k in range(0, w.size, chunk):
         ww = w[k:k + chunk]
-        M = 1j * ww[:, None, None] * eye[None] - H[None]
+        s = 1j * ww if dt is None else np.exp(1j * ww * dt)
+        M = s[:, None, None] * eye[None] - H[None]
         X = np.linalg.solve(M, np.broadcast_to(Bq, (ww.size,) + Bq.shape))
         out[k:k + chunk] = Cq[None] @ X + D[None]
     return out

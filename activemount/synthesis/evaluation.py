@@ -23,6 +23,14 @@ sensor noise is no part of the physical plant) and reports, in named steps:
 
 Nothing here trusts the design: every figure comes from the closed loop formed
 again from the plant and the returned controller.
+
+A design with an implementation (``DesignResult.implementation``, a discrete
+controller) is judged on its sampled loop by default: the plant sampled with a
+zero-order hold at the controller's rate and closed with the discrete
+controller (:func:`~activemount.synthesis.implementation.sampled_loop`), both
+open and closed loop evaluated at ``z = exp(j 2 pi f dt)`` up to the Nyquist
+frequency (``docs/theory.md#implementation``); ``loop="continuous"`` judges the
+continuous controller instead.
 """
 
 from __future__ import annotations
@@ -36,16 +44,19 @@ from ..errors import ParameterError
 from ..results import Result, json_safe
 from ..validation import check
 from ._statespace import abcd, freqresp
+from .implementation import sampled_plant
 from .loop import close_loop
 from .plant import EFFORT_PREFIX
 
 __all__ = ["ClosedLoopEvaluation", "evaluate_design", "AMPLIFICATION_BAND_HZ", "TORQUE_NM", "BAND_POINTS",
-           "WIDE_POINTS"]
+           "WIDE_POINTS", "LOOPS"]
 
 #: Default band (Hz) of the worst amplification and of the actuator check.
 AMPLIFICATION_BAND_HZ = (0.5, 500.0)
 #: Default torque amplitude (N m) of the judging figures.
 TORQUE_NM = 100.0
+#: Choices of ``loop`` in :func:`evaluate_design` (``None``: the sampled loop when the design has an implementation).
+LOOPS = ("continuous", "sampled")
 #: Points of the uniform grid of each band.
 BAND_POINTS = 801
 #: Points of the logarithmic grid of the wide band (the lightly damped poles' frequencies are added).
@@ -129,6 +140,8 @@ class ClosedLoopEvaluation(Result):
     """Torque amplitude (N m) of the actuator figures and bounds (``None`` if ``T`` is no input)."""
     notes: list = field(default_factory=list)
     """What could not be judged, and why."""
+    sample_rate_hz: float | None = None
+    """Sample rate (Hz) of a sampled loop (the discrete implementation); ``None`` for the continuous loop."""
 
     @property
     def violations(self):
@@ -182,7 +195,8 @@ class ClosedLoopEvaluation(Result):
             amplification=dict(band_hz=list(self.amplification_band_hz), worst_db=self.worst_amplification_db,
                                worst_hz=self.worst_amplification_hz),
             peak_stroke_m=self.peak_stroke_m, peak_stroke_hz=self.peak_stroke_hz, stroke_limit_m=self.stroke_limit_m,
-            bounds=by_band(self.bounds), actuators=actuators, violations=self.violations, notes=self.notes))
+            bounds=by_band(self.bounds), actuators=actuators, violations=self.violations, notes=self.notes,
+            loop="continuous" if self.sample_rate_hz is None else "sampled", sample_rate_hz=self.sample_rate_hz))
 
     def _display_facts(self):
         """The reduction in each band (dB) and the worst amplification (dB, Hz)."""
@@ -194,7 +208,8 @@ class ClosedLoopEvaluation(Result):
     def summary(self):
         """The judging figures in words."""
         amp = "" if self.torque_nm is None else f", torque {self.torque_nm:g} N m"
-        lines = [f"closed loop, objective {' + '.join(self.objective)}{amp}"]
+        kind = "closed loop" if self.sample_rate_hz is None else f"sampled loop at {self.sample_rate_hz:g} Hz"
+        lines = [f"{kind}, objective {' + '.join(self.objective)}{amp}"]
         for b in self.bands_hz:
             lines.append(f"  band {_band_key(b)}: reduction {self.band_reduction_db[b]:.2f} dB")
             bd = self.bounds.get(b)
@@ -265,11 +280,13 @@ def _signals(gp, inputs, outputs):
     return ins, outs, objective
 
 
-def _loop(result, ins, outs, monitors=()):
+def _loop(result, ins, outs, monitors=(), implementation=None):
     """Step 1: open-loop ``ins -> outs`` and closed-loop ``ins -> outs + commands + monitors`` state spaces.
 
     The closed loop is formed by signal names (:func:`close_loop`); the physical plant's states are
-    scaled by the design's balancing first (the same input/output map, better conditioned).
+    scaled by the design's balancing first (the same input/output map, better conditioned).  With an
+    ``implementation`` both loops are sampled: the plant with a zero-order hold at its rate, closed with its
+    discrete controller.  Each loop is ``(A, B, C, D, dt)``, ``dt = None`` in continuous time.
     """
     gp = result.generalized_plant
     if gp.plant is not None:
@@ -277,6 +294,11 @@ def _loop(result, ins, outs, monitors=()):
         d = np.asarray(gp.state_scale[: plant.nstates]) if plant.nstates else None
     else:  # a partitioned problem: the scaled plant [w, u] -> [z, y] is the plant, named
         plant, K, d = gp.P, gp.scale_controller(result.controller), None
+    dt = None
+    if implementation is not None:
+        plant, K = implementation.plant, implementation.controller
+        d = d[: plant.nstates] if d is not None else None  # the delay approximation's states come last
+        plant, d, dt = sampled_plant(plant, implementation.sample_rate_hz, state_scale=d), None, float(K.dt)
     cl = close_loop(plant, K, inputs=ins, outputs=outs + list(gp.u) + list(monitors), state_scale=d)
     A, B, C, D = abcd(plant)
     if d is not None:
@@ -285,13 +307,13 @@ def _loop(result, ins, outs, monitors=()):
     iw, io = [labels_in.index(s) for s in ins], [labels_out.index(s) for s in outs]
     nu = len(gp.u)
     ol = (A, B[:, iw], np.vstack([C[io], np.zeros((nu, A.shape[0]))]), np.vstack([D[np.ix_(io, iw)],
-                                                                              np.zeros((nu, len(iw)))]))
-    return ol, abcd(cl)
+                                                                              np.zeros((nu, len(iw)))]), dt)
+    return ol, abcd(cl) + (dt,)
 
 
 def _responses(sys, f_hz, scale_in):
-    """``(output, input, frequency)`` complex responses of ``(A, B, C, D)`` times the input amplitudes."""
-    H = freqresp(*sys, 2 * np.pi * np.asarray(f_hz, float))
+    """``(output, input, frequency)`` complex responses of ``(A, B, C, D, dt)`` times the input amplitudes."""
+    H = freqresp(*sys[:4], 2 * np.pi * np.asarray(f_hz, float), dt=sys[4])
     return np.moveaxis(H, 0, -1) * scale_in[None, :, None]
 
 
@@ -316,9 +338,11 @@ def _wide_grid(band, systems):
     """Log grid of the wide band plus the damped natural frequencies of the loops' lightly damped poles."""
     lo, hi = band
     extra = []
-    for A in systems:
+    for A, dt in systems:
         if A.size:
             lam = np.linalg.eigvals(A)
+            if dt is not None:  # a discrete pole z: s = log(z) / dt
+                lam = np.log(lam.astype(complex) + (lam == 0)) / dt
             wn = np.abs(lam)
             light = (np.abs(lam.imag) > 0) & (-lam.real < 0.5 * wn)
             extra.append(np.abs(lam.imag[light]) / (2 * np.pi))
@@ -392,7 +416,7 @@ def _bands(result, bands_hz):
 
 # ------------------------------------------------------------------ driver
 def evaluate_design(result, f_hz=None, outputs=None, inputs=None, bands_hz=None, input_amplitude=None, *,
-                    torque_nm=TORQUE_NM, amplification_band_hz=AMPLIFICATION_BAND_HZ, device=None):
+                    torque_nm=TORQUE_NM, amplification_band_hz=AMPLIFICATION_BAND_HZ, device=None, loop=None):
     """Judge a design's closed loop (see the module docstring); ``DesignResult.evaluate`` calls it.
 
     Parameters
@@ -415,12 +439,26 @@ def evaluate_design(result, f_hz=None, outputs=None, inputs=None, bands_hz=None,
         Band of the worst amplification and of the actuator check (Hz).
     device : SystemDevice, optional
         Limits and bound of the physical device (default ``result.device``).
+    loop : {"continuous", "sampled"}, optional
+        The loop judged: the continuous controller, or the discrete implementation on the sampled plant
+        (default: ``"sampled"`` when the design has an implementation, else ``"continuous"``).  Every
+        frequency of a sampled loop must lie at or below its Nyquist frequency.
 
     Returns
     -------
     ClosedLoopEvaluation
     """
     gp = result.generalized_plant
+    impl = getattr(result, "implementation_result", None)
+    if loop is None:
+        loop = "continuous" if impl is None else "sampled"
+    if loop not in LOOPS:
+        raise ParameterError(f"evaluate: loop = {loop!r} must be one of {list(LOOPS)}")
+    if loop == "continuous":
+        impl = None
+    elif impl is None:
+        raise ParameterError("evaluate: loop = 'sampled' needs a design with an implementation (a design file's "
+                             "[implementation] table)")
     bands = _bands(result, bands_hz)
     wide = tuple(float(x) for x in check("amplification_band_hz", amplification_band_hz, shape=(2,), positive=True,
                                          increasing=True, where="evaluate"))
@@ -428,6 +466,13 @@ def evaluate_design(result, f_hz=None, outputs=None, inputs=None, bands_hz=None,
     if f_hz is None:
         f_hz = np.geomspace(min(b[0] for b in bands) / 5.0, max(b[1] for b in bands) * 5.0, 600)
     f_hz = check("f_hz", f_hz, shape=(None,), nonnegative=True, where="evaluate")
+    if impl is not None:
+        nyq = 0.5 * impl.sample_rate_hz
+        for what, top in (("f_hz", np.max(f_hz, initial=0.0)), ("amplification_band_hz", wide[1]),
+                          ("bands_hz", max(b[1] for b in bands))):
+            if top > nyq * (1 + 1e-12):
+                raise ParameterError(f"evaluate: {what} reaches {top:g} Hz, above the Nyquist frequency {nyq:g} Hz "
+                                     f"of the implementation sampled at {impl.sample_rate_hz:g} Hz")
     device = result.device if device is None else device
     notes = []
     if gp.plant is None:
@@ -447,12 +492,16 @@ def evaluate_design(result, f_hz=None, outputs=None, inputs=None, bands_hz=None,
         missing = [n for n in monitors if n not in gp.plant.output_labels]
         if missing:
             raise ParameterError(f"evaluate: the device's outputs {missing} are not outputs of the design's plant")
-    ol, cl = _loop(result, ins, outs, monitors)
+    ol, cl = _loop(result, ins, outs, monitors, impl)
+    if impl is not None:
+        notes.append(f"sampled loop: the plant sampled with a zero-order hold at {impl.sample_rate_hz:g} Hz, the "
+                     f"discrete implementation ({impl.order} states, {impl.delay_samples} sample(s) of delay); "
+                     "passive and controlled evaluated at z = exp(j 2 pi f dt)")
     no, nu = len(outs), len(gp.u)
     io = [outs.index(o) for o in objective]
     Hol, Hcl = _responses(ol, f_hz, scale_in), _responses(cl, f_hz, scale_in)
     red, worst, total, act = _band_figures(ol, cl, bands, scale_in, outs, objective, nu)
-    fw = _wide_grid(wide, [ol[0], cl[0]])
+    fw = _wide_grid(wide, [(ol[0], ol[4]), (cl[0], cl[4])])
     amp_db, worst_amp, worst_amp_f = _amplification(ol, cl, fw, scale_in, io)
     chk, peak, where, limit = _actuator_figures(gp, device, cl, fw, scale_in, no + nu, monitors)
     if device is None:
@@ -473,5 +522,6 @@ def evaluate_design(result, f_hz=None, outputs=None, inputs=None, bands_hz=None,
         input_amplitude={s: float(amp.get(s, 1.0)) for s in ins}, objective=objective,
         band_reduction_db=total, amplification_band_hz=wide, amplification_f_hz=fw, amplification_db=amp_db,
         worst_amplification_db=worst_amp, worst_amplification_hz=worst_amp_f, peak_stroke_m=peak,
-        peak_stroke_hz=where, stroke_limit_m=limit, bounds=bounds, actuator_check=chk, torque_nm=T0, notes=notes)
+        peak_stroke_hz=where, stroke_limit_m=limit, bounds=bounds, actuator_check=chk, torque_nm=T0, notes=notes,
+        sample_rate_hz=None if impl is None else float(impl.sample_rate_hz))
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["close_loop", "controller_signals"]
+__all__ = ["close_loop", "controller_signals", "loop_margins"]
 
 _WHERE = "close_loop"
 
@@ -119,6 +119,7 @@ def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None
     if not isinstance(plant, control.StateSpace) or not isinstance(controller, control.StateSpace):
         raise ParameterError(f"{_WHERE}: plant and controller must be control.StateSpace systems, got "
                              f"{type(plant).__name__} and {type(controller).__name__}")
+    dt = _common_dt(plant, controller)
     sig = controller_signals(plant, controller)
     p_in = list(plant.input_labels)
     free = [s for s in p_in if s not in sig["actuators"]]
@@ -185,5 +186,72 @@ def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None
     Ccl = np.array(rows_C).reshape(len(outputs), n + nk)
     Dcl = np.array(rows_D).reshape(len(outputs), len(inputs))
     states = [f"plant.{x}" for x in plant.state_labels] + [f"controller.{x}" for x in controller.state_labels]
-    return control.ss(Acl, Bcl, Ccl, Dcl, inputs=inputs, outputs=outputs, states=states if n + nk else None,
+    return control.ss(Acl, Bcl, Ccl, Dcl, dt, inputs=inputs, outputs=outputs, states=states if n + nk else None,
                       name=name)
+
+
+def _common_dt(plant, controller):
+    """The sample time both share: 0 (continuous), or a discrete ``dt``; a static controller takes the plant's.
+
+    The lower fractional transformation is the same algebra in continuous and discrete time.
+    """
+    def dt_of(sys):
+        return 0 if sys.isctime() else sys.dt
+
+    dp, dk = dt_of(plant), dt_of(controller)
+    if (controller.nstates == 0 and dk in (0, True)) or dp == dk:
+        return dp
+    if plant.nstates == 0 and dp in (0, True):
+        return dk
+    raise ParameterError(f"{_WHERE}: the plant (dt = {plant.dt}) and the controller (dt = {controller.dt}) do not "
+                         "share a sample time; sample the plant at the controller's dt first "
+                         "(activemount.synthesis.implementation.sampled_loop)")
+
+
+def loop_margins(L, omega, siso=None):
+    """Stability margins of a loop transfer ``L`` (negative-feedback convention, ``S = (I + L)^-1``) on a grid.
+
+    Continuous or discrete (``L`` evaluated at ``exp(j omega dt)``); the grid is the caller's choice
+    (up to the Nyquist frequency for a discrete loop).
+
+    Parameters
+    ----------
+    L : control.StateSpace
+        Square loop transfer, the loop broken at the plant input.
+    omega : array_like
+        Angular frequencies (rad/s).
+    siso : bool, optional
+        Also the classical gain and phase margins and crossovers (default: when ``L`` is 1 x 1).
+
+    Returns
+    -------
+    dict
+        ``disk_margin``, ``disk_gain_margin_db``, ``disk_phase_margin_deg`` (``control.disk_margins``, skew 0);
+        ``modulus_margin`` (``1 / max_omega sigma_max(S)``) and ``modulus_margin_hz`` (where); for a SISO loop
+        ``gain_margin_db``, ``phase_margin_deg``, ``stability_margin``, ``phase_crossover_hz``,
+        ``gain_crossover_hz``.  A figure that cannot be computed leaves its reason under ``*_error``.
+    """
+    omega = np.asarray(omega, float)
+    siso = (L.ninputs == 1 and L.noutputs == 1) if siso is None else bool(siso)
+    out = {}
+    try:
+        dm, dgm, dpm = control.disk_margins(L, omega)
+        out.update(disk_margin=float(dm), disk_gain_margin_db=float(dgm), disk_phase_margin_deg=float(dpm))
+    except Exception as exc:
+        out["disk_margin_error"] = str(exc)[:200]
+    H = np.moveaxis(np.asarray(L.frequency_response(omega).complex).reshape(L.noutputs, L.ninputs, omega.size),
+                    -1, 0)
+    S = np.linalg.inv(np.eye(L.noutputs)[None] + H)
+    smax = np.linalg.norm(S, ord=2, axis=(1, 2))
+    k = int(np.argmax(smax))
+    out.update(modulus_margin=float(1.0 / smax[k]), modulus_margin_hz=float(omega[k] / (2 * np.pi)))
+    if siso:
+        try:
+            # On frequency data: the transfer-function route overflows its polynomials on high-order loops.
+            gm, pm, sm, wpc, wgc, _wms = control.stability_margins(control.frd(L, omega))
+            out.update(gain_margin_db=float(20 * np.log10(gm)) if np.isfinite(gm) and gm > 0 else float(gm),
+                       phase_margin_deg=float(pm), stability_margin=float(sm),
+                       phase_crossover_hz=float(wpc) / (2 * np.pi), gain_crossover_hz=float(wgc) / (2 * np.pi))
+        except Exception as exc:
+            out["margin_error"] = str(exc)[:200]
+    return out

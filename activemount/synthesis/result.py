@@ -29,6 +29,7 @@ from ..errors import NormMismatchWarning, SynthesisError
 from ..results import Result, json_safe
 from ._statespace import abcd, freqresp
 from .evaluation import AMPLIFICATION_BAND_HZ, TORQUE_NM, ClosedLoopEvaluation, evaluate_design
+from .loop import loop_margins
 from .plant import _ss, lower_lft
 
 __all__ = [
@@ -243,6 +244,10 @@ class DesignResult(Result):
     """The physical device behind the plant (:class:`~activemount.active.SystemDevice`: actuator
     limits and the least-squares bound), attached by ``run_design`` for a system file's plant; ``None``
     otherwise (then :meth:`evaluate` judges no limit)."""
+    implementation_result: object = None
+    """The discrete implementation and its sampled loop
+    (:class:`~activemount.synthesis.implementation.ImplementationResult`), attached for a design file with an
+    ``[implementation]`` table; ``None`` otherwise."""
 
     plant = deprecated_alias("plant", "generalized_plant", "DesignResult")
     # deprecated alias of norm
@@ -253,6 +258,13 @@ class DesignResult(Result):
         """The generalized plant ``[w, u] -> [z, y]`` without numerical scaling, a :class:`control.StateSpace`
         (physical units of ``u`` and ``y``); ``lft`` with :attr:`controller` gives :attr:`closed_loop`."""
         return self.generalized_plant.physical
+
+    @property
+    def implementation(self):
+        """The discrete controller an ECU runs (``control.StateSpace`` with ``dt``, the computation delay in its
+        states, named like :attr:`controller`); ``None`` without an implementation."""
+        impl = self.implementation_result
+        return None if impl is None else impl.controller
 
     @property
     def stable(self):
@@ -268,7 +280,7 @@ class DesignResult(Result):
 
     # ------------------------------------------------------------ evaluation
     def evaluate(self, f_hz=None, outputs=None, inputs=None, bands_hz=None, input_amplitude=None, *,
-                 torque_nm=TORQUE_NM, amplification_band_hz=AMPLIFICATION_BAND_HZ, device=None):
+                 torque_nm=TORQUE_NM, amplification_band_hz=AMPLIFICATION_BAND_HZ, device=None, loop=None):
         """Judge the closed loop with the physical plant (``docs/theory.md#judging``).
 
         The loop is closed by signal names (noise left out); see
@@ -293,6 +305,9 @@ class DesignResult(Result):
             Band of the worst amplification and of the actuator check (default 0.5-500 Hz).
         device : SystemDevice, optional
             The physical device's limits and bound (default :attr:`device`).
+        loop : {"continuous", "sampled"}, optional
+            The continuous controller, or the discrete :attr:`implementation` on the ZOH-sampled plant
+            (default: sampled when the design has an implementation).
 
         Returns
         -------
@@ -300,7 +315,7 @@ class DesignResult(Result):
         """
         return evaluate_design(self, f_hz=f_hz, outputs=outputs, inputs=inputs, bands_hz=bands_hz,
                                input_amplitude=input_amplitude, torque_nm=torque_nm,
-                               amplification_band_hz=amplification_band_hz, device=device)
+                               amplification_band_hz=amplification_band_hz, device=device, loop=loop)
 
     def plot(self, ax=None, *, f_hz=None, outputs=None, **kwargs):
         """Plot :meth:`evaluate` (forces with and without control, amplification, stroke); returns the Figure.
@@ -330,6 +345,8 @@ class DesignResult(Result):
             solve_time_s=self.solve_time_s, band_hz=None if self.band_hz is None else list(self.band_hz),
             info={k: v for k, v in self.info.items() if isinstance(v, (str, int, float, np.floating, bool))},
         )
+        if self.implementation_result is not None:
+            d["implementation"] = self.implementation_result.to_dict()
         if evaluation:
             d["evaluation"] = self.evaluate().to_dict()
         return RenamedKeyDict(json_safe(d), {"objective": "norm"}, "DesignResult.to_dict")
@@ -359,6 +376,8 @@ class DesignResult(Result):
         ]
         for k, v in self.margins.items():
             lines.append(f"  {k:18s} {v:.4g}" if isinstance(v, (int, float, np.floating)) else f"  {k:18s} {v}")
+        if self.implementation_result is not None:
+            lines.append(self.implementation_result.summary())
         return "\n".join(lines)
 
 
@@ -374,23 +393,7 @@ def _margins(gp, K):
     lam = np.linalg.eigvals(A) if A.size else np.array([1.0])
     mags = np.abs(lam[np.abs(lam) > 0]) if np.any(np.abs(lam) > 0) else np.array([1.0])
     omega = np.geomspace(mags.min() / 100, mags.max() * 100, 2000)
-    out = {}
-    try:
-        dm, dgm, dpm = control.disk_margins(L, omega)
-        out.update(disk_margin=float(dm), disk_gain_margin_db=float(dgm), disk_phase_margin_deg=float(dpm))
-    except Exception as exc:
-        out["disk_margin_error"] = str(exc)[:200]
-    if gp.ncon == 1 and gp.nmeas == 1:
-        try:
-            # On frequency data: the transfer-function route overflows its
-            # polynomials on high-order loops.
-            gm, pm, sm, wpc, wgc, _wms = control.stability_margins(control.frd(L, omega))
-            out.update(gain_margin_db=float(20 * np.log10(gm)) if np.isfinite(gm) and gm > 0 else float(gm),
-                       phase_margin_deg=float(pm), stability_margin=float(sm),
-                       phase_crossover_hz=float(wpc) / (2 * np.pi), gain_crossover_hz=float(wgc) / (2 * np.pi))
-        except Exception as exc:
-            out["margin_error"] = str(exc)[:200]
-    return out
+    return loop_margins(L, omega, siso=gp.ncon == 1 and gp.nmeas == 1)
 
 
 @renamed_keywords(objective="norm")
