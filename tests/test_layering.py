@@ -134,6 +134,8 @@ WITHIN_LAYER = {
         ("activemount.synthesis._statespace", "activemount.synthesis.weights", "activemount.synthesis.preconditions",
          "activemount.synthesis.riccati", "activemount.synthesis.loop"),
         ("activemount.synthesis.plant", "activemount.synthesis.lmi"),
+        # the discrete implementation: delay model, reduction, discretisation, the sampled loop
+        ("activemount.synthesis.implementation",),
         # the closed-loop figures, then the result that reports them
         ("activemount.synthesis.evaluation",),
         ("activemount.synthesis.result",),

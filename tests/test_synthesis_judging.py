@@ -49,7 +49,9 @@ def shipped():
         warnings.simplefilter("ignore")
         for name in POWERTRAIN:
             res = run_design(_design_path(name))
-            out[name] = (res, res.evaluate())
+            # the continuous controller on the plant it was designed for (with the implementation's delay
+            # approximation); the sampled loop is tested in test_synthesis_implementation.py
+            out[name] = (res, res.evaluate(loop="continuous"))
     return out
 
 
@@ -78,7 +80,7 @@ def _loop_by_frequency_response(plant, K, f_hz, outputs):
 @pytest.mark.parametrize("name", POWERTRAIN)
 def test_reported_amplification_is_the_independent_closed_loop(shipped, name):
     res, ev = shipped[name]
-    plant = load_design(_design_path(name)).plant()
+    plant = shipped[name][0].generalized_plant.plant  # the design's plant, with its delay approximation
     ol, cl = _loop_by_frequency_response(plant, res.controller, F_WIDE, FORCES)
     ratio_db = 10 * np.log10(np.sum(np.abs(cl) ** 2, axis=0) / np.sum(np.abs(ol) ** 2, axis=0))
     # the reported worst value is the dense grid's maximum (refined: never below it, barely above)
@@ -102,7 +104,7 @@ def test_shipped_designs_meet_the_actuator_limits_from_half_a_hertz_to_500(shipp
     design = load_design(_design_path(name))
     lim = actuator_limits(design.system())[0]
     assert lim.stroke_limit_m == pytest.approx(STROKE_LIMIT_M)
-    _, cl = _loop_by_frequency_response(design.plant(), res.controller, F_WIDE, [lim.stroke_output,
+    _, cl = _loop_by_frequency_response(res.generalized_plant.plant, res.controller, F_WIDE, [lim.stroke_output,
                                                                                  lim.pressure_output])
     stroke, pressure = np.abs(cl[0]) * T0, np.abs(cl[1]) * T0
     assert stroke.max() <= lim.stroke_limit_m, \
@@ -119,7 +121,7 @@ def test_band_reduction_and_bounds_are_the_judging_definitions(shipped, name):
     res, ev = shipped[name]
     band = (15.0, 50.0)
     assert ev.bands_hz == [band] and ev.objective == FORCES and ev.torque_nm == T0
-    plant = load_design(_design_path(name)).plant()
+    plant = shipped[name][0].generalized_plant.plant  # the design's plant, with its delay approximation
     f = np.linspace(*band, 801)
     ol, cl = _loop_by_frequency_response(plant, res.controller, f, FORCES)
     red = 10 * np.log10(np.sum(np.abs(ol) ** 2) / np.sum(np.abs(cl) ** 2))
@@ -167,7 +169,7 @@ def test_controllers_are_named_after_the_signals_they_measure_and_drive(shipped,
     y = load_design(_design_path(name)).signals["y"]
     assert list(K.input_labels) == y and list(K.output_labels) == ["engine_u"]
     # control.interconnect closes the loop by those names (T drives the plant and, if measured, K)
-    plant = load_design(_design_path(name)).plant()
+    plant = shipped[name][0].generalized_plant.plant  # the design's plant, with its delay approximation
     if np.any(np.asarray(K.D)):
         pytest.skip("a feedthrough controller on a sensor with feedthrough: interconnect's algebraic loop")
     ic = control.interconnect([plant, K], inplist=["T"], outlist=FORCES, inputs=["T"], outputs=FORCES,
