@@ -7,6 +7,7 @@ import warnings
 import control
 import numpy as np
 import pytest
+import scipy.linalg
 import scipy.signal
 
 from activemount.errors import ParameterError, SystemFileError
@@ -160,23 +161,58 @@ def test_reduced_closed_loop_lies_within_the_hankel_bound_of_the_full_one(h2):
 def test_sampled_loop_formed_by_hand_agrees_with_the_evaluation(h2):
     impl = h2.implementation_result
     P, Kd, h = impl.plant, h2.implementation, 1.0 / impl.sample_rate_hz
-    # ZOH sampling by scipy (not the package's matrix exponential), then the loop by control.interconnect
-    # (the implementation has no feedthrough: no algebraic loop)
+    # the discrete loop by hand: ZOH sampling by scipy (not the package's matrix exponential), the loop by
+    # control.interconnect (no feedthrough in the implementation: no algebraic loop); its poles are the loop's
     Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete((P.A, P.B, P.C, P.D), h, method="zoh")
     Pd = control.ss(Ad, Bd, Cd, Dd, h, inputs=list(P.input_labels), outputs=list(P.output_labels))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # the plant's outputs not in outlist are unused, by intent
         cl = control.interconnect([Pd, Kd], inplist=["T"], outlist=FORCES, dt=h)
-    ev = h2.evaluate()
-    assert ev.sample_rate_hz == impl.sample_rate_hz
-    io = [ev.outputs.index(o) for o in FORCES]
-    Hcl = np.moveaxis(np.asarray(cl(np.exp(2j * np.pi * ev.f_hz * h))), -1, 0)[:, :, 0] * 100.0
-    ip = [list(P.output_labels).index(o) for o in FORCES]
-    Hol = np.moveaxis(np.asarray(Pd(np.exp(2j * np.pi * ev.f_hz * h)))[ip, 0], -1, 0) * 100.0
-    # two exact routes to one discrete model; the plant's condition (hydraulic states) costs digits
-    assert np.allclose(Hcl.T, ev.closed_loop[io, 0], rtol=1e-6, atol=1e-9 * np.abs(Hcl).max())
-    assert np.allclose(Hol.T, ev.open_loop[io, 0], rtol=1e-6, atol=1e-9 * np.abs(Hol).max())
     assert np.max(np.abs(np.linalg.eigvals(cl.A))) < 1
+    # The evaluation is the sampled-data loop's response at the fundamental (the torque is a continuous sinusoid,
+    # the command is held).  Independently: simulate the continuous plant under the held discrete controller with
+    # the torque generated exactly by an oscillator in the state, f = fs / 64 (the hold's images at k fs -+ f are
+    # then orthogonal to f over whole cycles), and demodulate the steady force between the samples.
+    f0, w0 = impl.sample_rate_hz / 64, 2 * np.pi * impl.sample_rate_hz / 64
+    ev = h2.evaluate(f_hz=[f0])
+    n = P.nstates
+    A, B, C, D = (np.asarray(m, float) for m in (P.A, P.B, P.C, P.D))
+    iT, iu = list(P.input_labels).index("T"), list(P.input_labels).index("engine_u")
+    iy = list(P.output_labels).index(Kd.input_labels[0])
+    io = [list(P.output_labels).index(o) for o in FORCES]
+    # state [x, s, c]: s' = w c, c' = -w s, T = s = sin(w t) from s(0) = 0, c(0) = 1; the command u held
+    Aa = np.zeros((n + 2, n + 2))
+    Aa[:n, :n], Aa[:n, n], Aa[n, n + 1], Aa[n + 1, n] = A, B[:, iT], w0, -w0
+    Ba = np.concatenate([B[:, iu], [0.0, 0.0]])
+
+    def step(dt):
+        M = scipy.linalg.expm(np.block([[Aa, Ba[:, None]], [np.zeros((1, n + 3))]]) * dt)
+        return M[:n + 2, :n + 2], M[:n + 2, n + 2]
+
+    (Ph, Gh), sub = step(h), 256
+    Ps, Gs = step(h / sub)
+    Ak, Bk, Ck, Dk = (np.asarray(m, float) for m in (Kd.A, Kd.B, Kd.C, Kd.D))
+    z, xk = np.concatenate([np.zeros(n), [0.0, 1.0]]), np.zeros(Ak.shape[0])
+    settle, last = 64 * 600, 64 * 4  # samples: 9.6 s at 2 kHz (the slowest loop mode), then 4 whole cycles
+    F, ts = [], []
+    for k in range(settle + last):
+        y = C[iy] @ z[:n] + D[iy, iT] * z[n]  # the sampled measurement (no feedthrough of u to y)
+        u = (Ck @ xk + Dk[:, 0] * y)[0]
+        xk = Ak @ xk + Bk[:, 0] * y
+        if k < settle:
+            z = Ph @ z + Gh * u
+            continue
+        for m in range(sub):
+            F.append(C[io] @ z[:n] + D[io, iT] * z[n] + D[io, iu] * u)
+            ts.append((k * sub + m) * h / sub)
+            z = Ps @ z + Gs * u
+    F, ts = np.array(F), np.array(ts)
+    Y = 2 * np.mean(F * np.exp(-1j * w0 * ts)[:, None], axis=0)  # the complex amplitude of sin: -j Y is F/T
+    got = ev.closed_loop[[ev.outputs.index(o) for o in FORCES], 0, 0] / 100.0  # the evaluation is at 100 N m
+    # exact steps; the errors: the left-point rule of the demodulation on the held command's direct path to
+    # engine_Fr, a phase of w h / (2 x 256) = 3e-4 rad of that part, and the transient left after 9.6 s (the
+    # slowest loop pole); 1e-3 of the largest force bounds both
+    assert np.allclose(1j * Y, got, atol=1e-3 * np.max(np.abs(got)))
 
 
 def test_sampled_modulus_margin_is_the_smallest_distance_to_minus_one(h2):

@@ -298,7 +298,7 @@ def _loop(result, ins, outs, monitors=(), implementation=None):
     if implementation is not None:
         plant, K = implementation.plant, implementation.controller
         d = d[: plant.nstates] if d is not None else None  # the delay approximation's states come last
-        plant, d, dt = sampled_plant(plant, implementation.sample_rate_hz, state_scale=d), None, float(K.dt)
+        return _sampled_data_loops(plant, K, ins, outs, list(gp.u), list(monitors), d)
     cl = close_loop(plant, K, inputs=ins, outputs=outs + list(gp.u) + list(monitors), state_scale=d)
     A, B, C, D = abcd(plant)
     if d is not None:
@@ -311,9 +311,88 @@ def _loop(result, ins, outs, monitors=(), implementation=None):
     return ol, abcd(cl) + (dt,)
 
 
+class _SampledDataLoop:
+    """A continuous plant under a discrete controller: the response at the fundamental of a sinusoidal input.
+
+    A sinusoid ``w`` (the torque: a continuous signal, never held) reaches the measurements, which are sampled
+    exactly, ``y_k = G_yw(jw) w``; the controller's commands close the sampled loop through the plant sampled
+    with a zero-order hold, ``u_k = (I - K_d G_yu,d)^-1 K_d G_yw w`` at ``z = exp(jw dt)``; the held command's
+    fundamental is ``H_0(jw) u_k`` with ``H_0 = (1 - exp(-jw dt)) / (jw dt)``, and it drives the continuous
+    plant, ``z = G_zw w + G_zu H_0 u_k`` (Franklin, Powell and Workman 1998; ``docs/theory.md#implementation``).
+    The hold's images, at ``k / dt -+ f``, lie above the Nyquist frequency and are not in these responses.
+    The open loop is the continuous plant.  ``A`` and ``dt`` are the sampled closed loop's (its poles set the
+    evaluation grid); outputs are the judged outputs, then the commands (held fundamental), then the monitors.
+    """
+
+    def __init__(self, plant, K, ins, outs, controls, monitors, d):
+        A, B, C, D = abcd(plant)
+        if d is not None:
+            A, B, C = A * (1 / d)[:, None] * d[None, :], B / d[:, None], C * d[None, :]
+        self.dt = float(K.dt)
+        p_in, p_out = list(plant.input_labels), list(plant.output_labels)
+        iw, iu = [p_in.index(s) for s in ins], [p_in.index(s) for s in controls]
+        iz = [p_out.index(s) for s in list(outs) + list(monitors)]
+        self.nz, self.nu = len(outs), len(controls)
+        self.parts = (A, B, C, D, iw, iu, iz)
+        measured = list(K.input_labels)
+        self.measured = [(p_out.index(s), None) if s in p_out else (None, ins.index(s)) for s in measured]
+        self.K = abcd(K)
+        Pd = sampled_plant(plant, 1.0 / self.dt, state_scale=d)
+        self.Pd = abcd(Pd)
+        self.closed = close_loop(Pd, K, inputs=ins, outputs=list(outs) + list(controls) + list(monitors))
+        self.A = abcd(self.closed)[0]
+
+    def response(self, w):
+        """``(len(w), outputs + commands + monitors, inputs)`` complex responses at angular frequencies ``w``."""
+        A, B, C, D, iw, iu, iz = self.parts
+        H = freqresp(A, B, C, D, w)  # continuous plant, every input and output
+        Hd = freqresp(*self.Pd, w, dt=self.dt)  # sampled plant: u_k -> y_k
+        Kd = freqresp(*self.K, w, dt=self.dt)
+        nm, nw = len(self.measured), len(iw)
+        Gyw = np.zeros((w.size, nm, nw), complex)
+        Gyu = np.zeros((w.size, nm, len(iu)), complex)
+        for r, (i, j) in enumerate(self.measured):
+            if i is None:
+                Gyw[:, r, j] = 1.0  # a measured reference is the exogenous input itself
+            else:
+                Gyw[:, r] = H[:, i][:, iw]
+                Gyu[:, r] = Hd[:, i][:, iu]
+        eye = np.eye(len(iu))
+        uk = np.linalg.solve(eye[None] - Kd @ Gyu, Kd @ Gyw)  # (f, u, w)
+        x = 1j * w * self.dt
+        hold = np.where(np.abs(x) > 0, (1 - np.exp(-x)) / np.where(x == 0, 1, x), 1.0)
+        uh = hold[:, None, None] * uk
+        Z = H[:, iz][:, :, iw] + H[:, iz][:, :, iu] @ uh
+        return np.concatenate([Z[:, :self.nz], uh, Z[:, self.nz:]], axis=1)
+
+
+class _ContinuousOpenLoop:
+    """The continuous plant ``ins -> outs`` (zero command rows), the reference of a sampled-data loop."""
+
+    def __init__(self, loop):
+        self.loop, self.dt = loop, None
+        self.A = loop.parts[0]
+
+    def response(self, w):
+        """Open-loop responses at angular frequencies ``w``, the closed loop's output layout."""
+        A, B, C, D, iw, _, iz = self.loop.parts
+        H = freqresp(A, B[:, iw], C[iz[:self.loop.nz]], D[np.ix_(iz[:self.loop.nz], iw)], w)
+        return np.concatenate([H, np.zeros((w.size, self.loop.nu, len(iw)), complex)], axis=1)
+
+
+def _sampled_data_loops(plant, K, ins, outs, controls, monitors, d):
+    """Open and closed loop of a continuous plant under a discrete controller (:class:`_SampledDataLoop`)."""
+    cl = _SampledDataLoop(plant, K, ins, outs, controls, monitors, d)
+    return _ContinuousOpenLoop(cl), cl
+
+
 def _responses(sys, f_hz, scale_in):
-    """``(output, input, frequency)`` complex responses of ``(A, B, C, D, dt)`` times the input amplitudes."""
-    H = freqresp(*sys[:4], 2 * np.pi * np.asarray(f_hz, float), dt=sys[4])
+    """``(output, input, frequency)`` complex responses of a loop times the input amplitudes.
+
+    A loop is ``(A, B, C, D, dt)`` or a sampled-data loop (:class:`_SampledDataLoop`).
+    """
+    w = 2 * np.pi * np.asarray(f_hz, float)
+    H = sys.response(np.atleast_1d(w)) if hasattr(sys, "response") else freqresp(*sys[:4], w, dt=sys[4])
     return np.moveaxis(H, 0, -1) * scale_in[None, :, None]
 
 
@@ -332,6 +411,11 @@ def _band_figures(ol, cl, bands, scale_in, outs, objective, nu):
         total[b] = float(_db(e_ol[io].sum(), e_cl[io].sum()))
         act[b] = np.max(np.sqrt(np.sum(np.abs(Hcl[no:no + nu]) ** 2, axis=1)), axis=1)
     return red, worst, total, act
+
+
+def _poles_of(loop):
+    """``(A, dt)`` of a loop: its state matrix and sample time (``None`` in continuous time)."""
+    return (loop.A, loop.dt) if hasattr(loop, "response") else (loop[0], loop[4])
 
 
 def _wide_grid(band, systems):
@@ -501,7 +585,7 @@ def evaluate_design(result, f_hz=None, outputs=None, inputs=None, bands_hz=None,
     io = [outs.index(o) for o in objective]
     Hol, Hcl = _responses(ol, f_hz, scale_in), _responses(cl, f_hz, scale_in)
     red, worst, total, act = _band_figures(ol, cl, bands, scale_in, outs, objective, nu)
-    fw = _wide_grid(wide, [(ol[0], ol[4]), (cl[0], cl[4])])
+    fw = _wide_grid(wide, [_poles_of(ol), _poles_of(cl)])
     amp_db, worst_amp, worst_amp_f = _amplification(ol, cl, fw, scale_in, io)
     chk, peak, where, limit = _actuator_figures(gp, device, cl, fw, scale_in, no + nu, monitors)
     if device is None:
