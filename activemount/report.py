@@ -325,6 +325,62 @@ def _active(S, res, files):
                                                 "actuator stroke against its limit")))
 
 
+def _paths(S, res, files):
+    """Per path: every line's change of each force of the objective, and the sentences where a path gets worse."""
+    a = res.get("active_control")
+    if a is None:
+        return
+    lo, hi = a["band_hz"]
+    wl, wh = a["amplification_band_hz"]
+    S.append(("h2", "Per path"))
+    S.append(("p", f"One number hides the paths: the summed objective can fall while force moves from one mount "
+                   f"onto another. The objective of every line: {a.get('objective_terms', 'the plain sum')}. Per "
+                   f"force of the objective and line: the change of its band energy over {lo:g}-{hi:g} Hz against "
+                   "passive (dB, + = less force, the convention of the in-band reduction), its worst amplification "
+                   f"in the band and over {wl:g}-{wh:g} Hz (dB, + = more force than passive) with the frequency. "
+                   "The bound is computed over the band only. A path gets worse where its band energy rises or its "
+                   "force at one in-band frequency rises more than 1 dB above passive."))
+    paths = list(a["objective"])
+    rows = []
+    for ln in a["lines"]:
+        if ln["kind"] == "passive":
+            continue
+        row = [ln["name"], f"{ln['reduction_db']:+.2f}"]
+        for pth in paths:
+            v = ln["per_output"][pth]
+            wide = "" if v["worst_db"] is None else f"; {v['worst_db']:+.1f} at {v['worst_hz']:.3g}"
+            row.append(f"{v['change_db']:+.2f} ({v['worst_in_band_db']:+.1f} at {v['worst_in_band_hz']:.3g}{wide})")
+        rows.append(row)
+    S.append(("table", (["line", "sum (dB)"] + [f"{pth}: change dB (worst in band dB at Hz; over the wide band)"
+                                                for pth in paths], rows)))
+    notes = a.get("path_notes") or []
+    S.append(("p", "Where a path gets worse while the sum improves:" if notes else
+                   "No path gets worse while the sum improves."))
+    if notes:
+        S.append(("list", [f"{n}." for n in notes]))
+    e = res.get("engine_orders") or {}
+    enotes = e.get("path_notes") or []
+    if any(o.get("per_output") for o in e.get("orders", [])):
+        rows = []
+        for o in e["orders"]:
+            for name, per in o["per_output"].items():
+                rows.append([f"{o['order']:g}", name] + [
+                    "-" if per[pth]["change_db"] is None else
+                    f"{per[pth]['change_db']:+.2f} ({per[pth]['worst_in_band_db']:+.1f} at "
+                    f"{per[pth]['worst_rpm']:.0f} rpm)" for pth in e["objective"]])
+        S.append(("p", "Engine orders, per path: the change of each force's energy over the speeds against passive "
+                       "(dB, + = less force) and in brackets its worst rise above passive with the speed."))
+        S.append(("table", (["order", "line"] + list(e["objective"]), rows)))
+        S.append(("p", "Engine orders: " + ("where a path gets worse while the sum improves:" if enotes else
+                                            "no path gets worse while the sum improves.")))
+        if enotes:
+            S.append(("list", [f"{n}." for n in enotes]))
+    if "paths.png" in files:
+        S.append(("img", ("paths.png", f"Per path against passive: band change {lo:g}-{hi:g} Hz (+ = less force), "
+                                       "worst in-band amplification with its frequency, and the engine orders' change "
+                                       "over the speeds")))
+
+
 def _orders(S, res, files):
     e = res["engine_orders"]
     S.append(("h2", "Engine orders"))
@@ -413,6 +469,7 @@ def build_sections(res, files):
     _decoupling(S, res, files)
     _passive(S, res, files)
     _active(S, res, files)
+    _paths(S, res, files)
     _orders(S, res, files)
     return S
 

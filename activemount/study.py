@@ -370,6 +370,40 @@ def _objective_and_band(system, plan, band_hz):
     return objective, how, band, source, notes
 
 
+def _objective_terms(plan, objective):
+    """Weights and caps of the comparison's objective from the designs' ``[objective]`` tables.
+
+    Taken when every design gives the same table (like the band); otherwise, and for generic designs, the plain
+    sum.  Returns ``(objective for compare_active_control, caps_db, words, notes)``.
+    """
+    plain = "the plain sum (every weight 1, no cap)"
+    if plan.source not in ("files", "shipped") or not plan.designs:
+        return objective, {}, plain, []
+    tables = [dict(weights=d.comparison_objective["weights"], caps_db=d.comparison_objective["caps_db"])
+              for d in plan.designs]
+    given = [d.comparison_objective.get("given", False) for d in plan.designs]
+    first = tables[0]
+    if any(t != first for t in tables[1:]):
+        return objective, {}, plain + ": the designs' [objective] tables differ", [
+            "the designs' [objective] tables differ (" + "; ".join(
+                f"{d.name}: weights {t['weights'] or 'none'}, caps {t['caps_db'] or 'none'}"
+                for d, t in zip(plan.designs, tables)) + "): every line is judged on the plain sum"]
+    weights = {f: first["weights"].get(f, 1.0) for f in objective}
+    caps = {f: first["caps_db"][f] for f in objective if f in first["caps_db"]}
+    weighted = any(v != 1.0 for v in weights.values())
+    source = "every design's [objective] table" if all(given) else "no design gives an [objective] table" \
+        if not any(given) else "the designs' [objective] tables"
+    if not weighted and not caps:
+        return objective, {}, f"{plain}: {source}", []
+    words = []
+    if weighted:
+        words.append("weights " + ", ".join(f"{k} {v:g}" for k, v in weights.items()))
+    if caps:
+        words.append("the bound capped at " + ", ".join(f"{k} {v:+g} dB" for k, v in caps.items()) +
+                     " relative to passive at every frequency")
+    return (weights if weighted else objective), caps, "; ".join(words) + f": {source}", []
+
+
 _DESIGN_CACHE = {}
 
 
@@ -668,11 +702,13 @@ def _compute(plan, prog):
     prog.step("active control")
     active = None
     if s.active_inputs:
-        active = compare_active_control(s, kept, objective=plan.objective, band_hz=band, torque_nm=T0,
+        terms, caps, terms_how, terms_notes = _objective_terms(plan.designs, plan.objective)
+        active = compare_active_control(s, kept, objective=terms, band_hz=band, torque_nm=T0,
                                         static_torque_nm=st.static_torque_nm, labels=labels, same_as=merged,
-                                        device=device)
+                                        device=device, caps_db=caps)
         res["active_control"] = dict(active.to_dict(), objective_how=plan.objective_how,
-                                     band_source=st.band_source, notes=plan.notes + active.notes)
+                                     band_source=st.band_source, notes=plan.notes + active.notes + terms_notes,
+                                     objective_terms=terms_how)
     else:
         res["active_control"] = None
 
@@ -687,7 +723,7 @@ def _compute(plan, prog):
 
 
 def _figures(plan, o):
-    from .plotting.study import plot_active_comparison, plot_engine_order_comparison, plot_passive_forces
+    from .plotting.study import plot_active_comparison, plot_engine_order_comparison, plot_passive_forces, plot_paths
 
     s, T0 = plan.system, plan.settings.torque_nm
     figs = {"ked": o["cplx"].plot("heatmap"), "decoupling": o["dec"].plot(),
@@ -695,6 +731,7 @@ def _figures(plan, o):
             "engine_orders": plot_engine_order_comparison(o["orders"])}
     if o["active"] is not None:
         figs["active_control"] = plot_active_comparison(o["active"])
+        figs["paths"] = plot_paths(o["active"].to_dict(), o["orders"].to_dict())
     return figs
 
 

@@ -18,7 +18,7 @@ from activemount.study import SCHEMA_PATH, run_study
 from helpers import BAD, REPO, installed_package, run_cli, softened_transverse
 
 PROMISED = {"report.md", "report.html", "results.json", "ked.png", "decoupling.png", "forces_passive.png",
-            "active_control.png", "engine_orders.png"}
+            "active_control.png", "engine_orders.png", "paths.png"}
 DEFAULT = REPO / "systems" / "powertrain_1active_3passive.toml"
 FOUR = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq"]  # the shipped designs' force outputs
 

@@ -13,17 +13,27 @@ projection on each disc, the pairwise intersections of the circles: the
 feasible candidate nearest to ``u*``, :func:`project_onto_discs`).  For several
 actuators the problem is a small second-order cone program (cvxpy).  Where the
 discs do not intersect (for example the passive mount already cavitates at
-``u = 0``) the result says so in words.  :func:`least_squares_bound` is the
+``u = 0``) the result says so in words.
+
+A cap on one output ``k`` (``caps_db={name: c}``) asks
+``|F_k| <= 10^(c/20) |F_k,passive|`` at every frequency: ``|H_T,k T_0 +
+H_u,k U| <= rho |H_T,k T_0|``, one more disc in the command plane (one
+actuator) or one more second-order cone (several), reported as ``"cap on
+<name>"`` where it binds.  A 0 dB cap forbids the optimum to move force onto
+that path; where no input within the actuator limits meets a cap, the bound
+without the caps is kept there and the note says so.  :func:`least_squares_bound` is the
 bound every active controller is judged against (``docs/theory.md``, "How
 active control is judged").
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..deprecation import renamed_keywords
-from ..errors import ShapeError
+from ..errors import ParameterError, ShapeError
 from .limits import _ON_LIMIT_RTOL, _with_stroke, actuator_limits
 from .sinusoidal import _objective, _plant_parts, _setup, _system_result
 
@@ -34,6 +44,36 @@ __all__ = [
 ]
 
 _PASSIVE_WORDS = dict(stroke="exceeds the stroke limit", pressure="cavitates", force="exceeds the peak force")
+#: Largest magnitude of a cap (dB): beyond it a cap asks for more reduction than any actuator gives, or for none.
+CAP_LIMIT_DB = 60.0
+_CAP = "cap on "
+
+
+def _passive_words(kind):
+    return _PASSIVE_WORDS.get(kind, f"exceeds the {kind}")
+
+
+def _caps(names, caps_db, where):
+    """Validated caps: ``[(objective index, output name, amplitude ratio 10^(cap/20))]``.
+
+    A cap names an output of the objective (give it weight 0 to cap a path the objective does not minimise).
+    """
+    if caps_db is None:
+        return []
+    if not isinstance(caps_db, dict):
+        raise ParameterError(f"{where}: parameter 'caps_db' = {caps_db!r:.60} violates the rule: must be a dict "
+                             "output -> cap in dB")
+    out = []
+    for name, cap in caps_db.items():
+        if name not in names:
+            raise ParameterError(f"{where}: caps_db key {name!r} violates the rule: a cap names an output of the "
+                                 f"objective ({', '.join(names)}); give it weight 0 to cap it without minimising it")
+        if isinstance(cap, bool) or not isinstance(cap, (int, float, np.integer, np.floating)) \
+                or not np.isfinite(cap) or abs(cap) > CAP_LIMIT_DB:
+            raise ParameterError(f"{where}: caps_db[{name!r}] = {cap!r} violates the rule: must be a finite number "
+                                 f"of dB within +-{CAP_LIMIT_DB:g} (|F| <= 10^(cap/20) |F_passive|)")
+        out.append((names.index(name), name, float(10 ** (cap / 20))))
+    return out
 
 
 def _disc_projection(z, c, r):
@@ -180,15 +220,31 @@ def _solve_one(r, H, w, cons, f_hz):
         U, act_flags, ok = _socp(A, b, cons, U0)
         for flag, (j, kind, *_rest) in zip(act_flags, cons):
             if flag:
-                active[j].append(kind)
+                for jj in range(nu) if j is None else (j,):  # a cap is one constraint on all the commands
+                    active[jj].append(kind)
     note = None
     if not ok:
         at0 = sorted({kind for _, kind, a, _bb, c in cons if abs(a) > c * (1 + 1e-9)})
         note = f"no actuator input satisfies every limit at {f_hz:.4g} Hz"
         if at0:
-            note += f": the passive mount (u = 0) already {' and '.join(_PASSIVE_WORDS[k] for k in at0)}"
+            note += f": the passive mount (u = 0) already {' and '.join(_passive_words(k) for k in at0)}"
         note += "; the stroke-limited input is reported and its violations are listed in the check"
     return U, active, ok, note
+
+
+def _solve_capped(r, H, w, cons, f_hz):
+    """:func:`_solve_one` with the caps; where no input within the actuator limits meets them, without the caps."""
+    U, active, ok, note = _solve_one(r, H, w, cons, f_hz)
+    caps = [cn for cn in cons if cn[1].startswith(_CAP)]
+    if ok or not caps:
+        return U, active, ok, note
+    U2, active2, ok2, note2 = _solve_one(r, H, w, [cn for cn in cons if not cn[1].startswith(_CAP)], f_hz)
+    if not ok2:
+        return U2, active2, False, note2
+    missed = [cn[1][len(_CAP):] for cn in caps if abs(cn[2] + cn[3] @ U2) > cn[4] * (1 + 1e-6)] or \
+        [cn[1][len(_CAP):] for cn in caps]
+    return U2, active2, False, (f"no input within the actuator limits meets the cap on {' and '.join(missed)} at "
+                                f"{f_hz:.4g} Hz: the bound without the caps is kept there and exceeds them")
 
 
 def _realify(a, bb):
@@ -244,8 +300,11 @@ def _socp(A, b, cons, U0):
     return U, act, ok
 
 
-def _optimise(f, HT, Hu, weights, MA, MB, limits, elements):
-    """The constrained optimum at every frequency: ``(U (nu, nf), active (nu, nf) str, feasible (nf,), notes)``."""
+def _optimise(f, HT, Hu, weights, MA, MB, limits, elements, caps=()):
+    """The constrained optimum at every frequency: ``(U (nu, nf), active (nu, nf) str, feasible (nf,), notes)``.
+
+    ``caps``: ``[(objective index, name, ratio)]`` (:func:`_caps`), one disc or cone per capped output.
+    """
     nu = Hu.shape[1]
     coeffs = [el.actuator_force_coefficients(f) for el in elements]
     U = np.zeros((nu, f.size), complex)
@@ -254,7 +313,8 @@ def _optimise(f, HT, Hu, weights, MA, MB, limits, elements):
     notes = []
     for k in range(f.size):
         cons = _constraints_at(k, limits, coeffs, MA, MB)
-        U[:, k], act, feasible[k], note = _solve_one(HT[:, k], Hu[:, :, k], weights, cons, f[k])
+        cons += [(None, _CAP + name, HT[i, k], Hu[i, :, k], rho * abs(HT[i, k])) for i, name, rho in caps]
+        U[:, k], act, feasible[k], note = _solve_capped(HT[:, k], Hu[:, :, k], weights, cons, f[k])
         for j in range(nu):
             active[j, k] = "+".join(act[j])
         if note:
@@ -264,7 +324,7 @@ def _optimise(f, HT, Hu, weights, MA, MB, limits, elements):
 
 @renamed_keywords(torque="torque_nm")
 def optimal_sinusoidal_input(system, f_hz, objective=None, torque_nm=1.0, stroke_limit_m=None, *,
-                             limits="device", static_torque_nm=0.0):
+                             limits="device", static_torque_nm=0.0, caps_db=None):
     """Actuator amplitude and phase that minimise the transmitted forces within the actuator limits.
 
     Parameters
@@ -287,12 +347,15 @@ def optimal_sinusoidal_input(system, f_hz, objective=None, torque_nm=1.0, stroke
         for the unconstrained least-squares optimum.
     static_torque_nm : float
         Static torque (N m) for the static fluid pressure.
+    caps_db : dict, optional
+        Output of the objective -> cap in dB: ``|F_k| <= 10^(cap/20) |F_k,passive|`` at every frequency
+        (0 dB: the input may not add force to that path; within +-60 dB).
 
     Returns
     -------
     SinusoidalInputResult
         With :attr:`~SinusoidalInputResult.active_limit` (which limit binds
-        where) and :attr:`~SinusoidalInputResult.check` (stroke, pressure and
+        where, a cap as ``"cap on <output>"``) and :attr:`~SinusoidalInputResult.check` (stroke, pressure and
         force against the device limits; an unconstrained optimum is checked
         against the device limits too, and its violations are listed).
 
@@ -308,17 +371,20 @@ def optimal_sinusoidal_input(system, f_hz, objective=None, torque_nm=1.0, stroke
     """
     f, T0, active = _setup(system, f_hz, torque_nm)
     names, weights = _objective(system, objective)
+    caps = _caps(names, caps_db, "optimal_sinusoidal_input")
     lims = _with_stroke(actuator_limits(system, limits, static_torque_nm=static_torque_nm), stroke_limit_m,
                         len(active))
     device = lims if limits is not None else _with_stroke(
         actuator_limits(system, "device", static_torque_nm=static_torque_nm), stroke_limit_m, len(active))
     HT, Hu, MA, MB = _plant_parts(system, f, names, lims, T0)
     elements = [system.elements[e] for _, e in active]
-    U, act, feasible, notes = _optimise(f, HT, Hu, weights, MA, MB, lims, elements)
-    return _system_result(system, f, names, weights, T0, U, (HT, Hu, MA, MB), lims, device, act, feasible, notes)
+    U, act, feasible, notes = _optimise(f, HT, Hu, weights, MA, MB, lims, elements, caps)
+    res = _system_result(system, f, names, weights, T0, U, (HT, Hu, MA, MB), lims, device, act, feasible, notes)
+    return dataclasses.replace(res, caps_db={name: float(caps_db[name]) for _, name, _ in caps}) if caps else res
 
 
-def least_squares_bound(system, f_hz, *, outputs=None, torque_nm=100.0, limits="device", static_torque_nm=0.0):
+def least_squares_bound(system, f_hz, *, outputs=None, torque_nm=100.0, limits="device", static_torque_nm=0.0,
+                        caps_db=None):
     """The per-frequency least-squares bound of the transmitted forces within the actuator limits.
 
     The same computation as :func:`optimal_sinusoidal_input` (the judging
@@ -340,6 +406,9 @@ def least_squares_bound(system, f_hz, *, outputs=None, torque_nm=100.0, limits="
         See :func:`actuator_limits`.
     static_torque_nm : float
         Static torque (N m) for the static fluid pressure.
+    caps_db : dict, optional
+        Output -> cap in dB on its force relative to passive at every frequency (see
+        :func:`optimal_sinusoidal_input`).
 
     Returns
     -------
@@ -349,4 +418,4 @@ def least_squares_bound(system, f_hz, *, outputs=None, torque_nm=100.0, limits="
         ``active_limit``, ``check``.
     """
     return optimal_sinusoidal_input(system, f_hz, objective=outputs, torque_nm=torque_nm, limits=limits,
-                                    static_torque_nm=static_torque_nm)
+                                    static_torque_nm=static_torque_nm, caps_db=caps_db)

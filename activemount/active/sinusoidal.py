@@ -92,6 +92,8 @@ class SinusoidalInputResult(Result):
     """The :class:`ActuatorLimits` the optimum honoured; ``None`` for a user-given input."""
     check: ActuatorCheck | None = None
     """Stroke, pressure and force of the input against the device limits (:func:`check_actuators`)."""
+    caps_db: dict = dataclasses.field(default_factory=dict)
+    """Output -> cap (dB) the optimum honoured: ``|F_k| <= 10^(cap/20) |F_k,passive|`` at every frequency."""
 
     frequency_hz = deprecated_alias("frequency_hz", "f_hz", "SinusoidalInputResult")
 
@@ -175,6 +177,11 @@ class SinusoidalInputResult(Result):
         return _ratio_db(self.cost_passive, self.cost_active)
 
     @property
+    def path_ratio_db(self):
+        """``20 log10(|F_active| / |F_passive|)`` per output and frequency (dB; + = more force on that path)."""
+        return -_ratio_db(np.abs(self.forces_passive) ** 2, np.abs(self.forces_active) ** 2)
+
+    @property
     def reduction_db_band(self):
         """Band reduction: the ratio of the costs summed over the frequency grid (dB)."""
         return float(_ratio_db(self.cost_passive.sum(), self.cost_active.sum()))
@@ -191,7 +198,7 @@ class SinusoidalInputResult(Result):
             reduction_db=self.reduction_db, reduction_db_band=self.reduction_db_band,
             active_limit=self.active_limit.tolist(), feasible=self.feasible, notes=list(self.notes),
             limits=None if self.limits is None else [lim.to_dict() for lim in self.limits],
-            check=None if self.check is None else self.check.to_dict(),
+            check=None if self.check is None else self.check.to_dict(), caps_db=dict(self.caps_db),
         ))
 
     def _display_facts(self):
@@ -224,6 +231,12 @@ class SinusoidalInputResult(Result):
         elif all(lim.stroke_limit_m is None and lim.force_limit_n is None and lim.min_pressure_limit_pa is None
                  for lim in self.limits):
             lines.append("  unconstrained optimum (limits=None)")
+        ratio = self.path_ratio_db
+        for name, cap in self.caps_db.items():
+            i = self.outputs.index(name)
+            k = int(np.argmax(ratio[i]))
+            lines.append(f"  cap on {name} ({cap:+g} dB): largest ratio to passive {ratio[i, k]:+.2f} dB at "
+                         f"{f[k]:.4g} Hz")
         lines += [f"  {n}" for n in self.notes]
         if self.check is not None:
             v = self.check.violations

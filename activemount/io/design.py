@@ -38,6 +38,16 @@ Schema (paths relative to the design file)::
     solver = "CLARABEL"                         # cvxpy solver of the LMI route
     scaling = "auto"                            # "auto" | "none"
 
+    [objective]                                 # optional: the study's comparison objective
+    weights = { front_Fr = 1.0 }                # force of z -> weight of its |F|^2 (missing = 1)
+    caps_db = { front_Fr = 0.0 }                # the bound keeps |F| <= 10^(cap/20) |F_passive|
+
+The table ``[objective]`` is not part of the synthesis: it says how the study
+judges every line of its active-control comparison of this design set (the sum
+of ``w_k |F_k|^2`` over the designs' forces, the bound capped per path); the
+study takes it when every design agrees.  Without it the objective is the plain
+sum.  (A text value ``objective = "h2"`` is the deprecated name of ``norm``.)
+
 A weight is a number or a table ``{gain, zeros_hz, poles_hz, zero_pairs,
 pole_pairs}`` meaning ``W(s) = gain * prod(1 + s/wz) prod(s^2/wn^2 + 2 zeta
 s/wn + 1) / (same over the poles)`` with ``w = 2 pi f``; pairs are
@@ -392,6 +402,10 @@ class Design:
     """Measurement name -> sensor-noise weight, in the measurement's unit."""
     options: dict = field(default_factory=dict)
     """Solver options (table ``[options]``: ``routine``, ``solver``, ``scaling``, ``rel_tol``, ``backoff``)."""
+    comparison_objective: dict = field(default_factory=lambda: dict(weights={}, caps_db={}, given=False))
+    """The study's comparison objective (table ``[objective]``): ``weights`` (force -> weight, missing = 1),
+    ``caps_db`` (force -> cap of the bound in dB; both empty: the plain sum) and ``given`` (the file has the
+    table)."""
     _system: object = field(default=None, repr=False, compare=False)
     """The loaded system of a ``plant = "system"`` design (cached by :meth:`system`)."""
 
@@ -516,8 +530,10 @@ def load_design(path):
         value, a missing system file or an unregistered plant factory.
     """
     path = as_path(path, "load_design", "design file")
-    spec = read_toml(path, what="design file")
+    spec = dict(read_toml(path, what="design file"))
     where = str(path)
+    # a table [objective] is the comparison objective; a text 'objective' the deprecated name of 'norm'
+    objective_table = spec.pop("objective") if isinstance(spec.get("objective"), dict) else None
     spec = take_renamed(spec, _RENAMED_KEYS, where, what="key", error=SystemFileError)
     unknown = set(spec) - _TOP_KEYS
     if unknown:
@@ -604,9 +620,51 @@ def load_design(path):
     if not isinstance(opts, dict) or set(opts) - _OPTION_KEYS:
         bad = sorted(set(opts) - _OPTION_KEYS) if isinstance(opts, dict) else opts
         raise SystemFileError(f"{where}: [options] has unknown key(s) {bad}; allowed {sorted(_OPTION_KEYS)}")
+    comparison = _comparison_objective(objective_table, signals, where)
     return Design(path=path, name=name, norm=norm, method=method, band_hz=(float(band[0]), float(band[1])),
                   timeout_s=float(timeout), plant_source=source, system_path=system_path, plant_options=popts,
-                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts))
+                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts),
+                  comparison_objective=comparison)
+
+
+#: Largest magnitude of a cap in ``[objective] caps_db`` (dB), as the bound's (activemount.active.optimum).
+_CAP_LIMIT_DB = 60.0
+
+
+def _comparison_objective(table, signals, where):
+    """The table ``[objective]``: ``{"weights": {force: w}, "caps_db": {force: dB}, "given": bool}``, checked.
+
+    A weight or a cap names a force output of ``[signals] z`` (the forces the study's objective sums); a
+    weight is a finite number >= 0, not all of them 0; a cap a finite number of dB within +-60.
+    """
+    out = dict(weights={}, caps_db={}, given=table is not None)
+    if table is None:
+        return out
+    unknown = set(table) - {"weights", "caps_db"}
+    if unknown:
+        raise SystemFileError(f"{where}: [objective] has unknown key(s) {sorted(unknown)}; allowed ['caps_db', "
+                              "'weights']")
+    forces = [z for z in signals["z"] if not z.startswith("u:")]
+    for key, rule in (("weights", "a finite number >= 0"), ("caps_db", f"a finite number of dB within "
+                                                                         f"+-{_CAP_LIMIT_DB:g}")):
+        tab = table.get(key, {})
+        if not isinstance(tab, dict):
+            raise SystemFileError(f"{where}: [objective] key '{key}' = {tab!r:.60} must be a table force -> number")
+        for name, v in tab.items():
+            if name not in forces:
+                raise SystemFileError(f"{where}: [objective] {key} key {name!r} is not a force output of [signals] "
+                                      f"z ({', '.join(forces)}): the study's objective sums those")
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+            ok = ok and (v >= 0 if key == "weights" else abs(v) <= _CAP_LIMIT_DB)
+            if not ok:
+                raise SystemFileError(f"{where}: [objective] {key} key {name!r} = {v!r} violates the rule: must be "
+                                      f"{rule}")
+            out[key][name] = float(v)
+    w = out["weights"]
+    if w and len(w) == len(forces) and not any(v > 0 for v in w.values()):
+        raise SystemFileError(f"{where}: [objective] weights = {w!r} violates the rule: at least one force must "
+                              "have a positive weight")
+    return out
 
 
 def run_design(path):

@@ -8,7 +8,7 @@ from ..deprecation import warn_renamed
 from ._common import figure_axes
 
 __all__ = ["plot_passive_forces", "plot_active_comparison", "plot_engine_order_comparison", "plot_active_forces",
-           "plot_stroke"]
+           "plot_stroke", "plot_paths"]
 
 
 def _db(x, ref=1.0):
@@ -309,3 +309,110 @@ def plot_engine_order_comparison(comparison, ax=None):
     fig.legend(*ax[0][0].get_legend_handles_labels(), loc="upper center", bbox_to_anchor=(0.5, 1 - 0.3 / height),
                ncol=4, fontsize="x-small", frameon=False)
     return fig
+
+
+def _bars(a, groups, series, width=0.8):
+    """Grouped bars: ``series`` is ``[(label, values per group, style)]``; returns the bars' x centres per series."""
+    n = max(len(series), 1)
+    w = width / n
+    x = np.arange(len(groups), dtype=float)
+    out = []
+    for i, (label, vals, st) in enumerate(series):
+        xi = x - width / 2 + (i + 0.5) * w
+        v = np.array([np.nan if y is None else y for y in vals], float)
+        a.bar(xi, v, w, label=label, color=st["color"], edgecolor="k", lw=0.4)
+        out.append((xi, v))
+    a.set_xticks(x)
+    a.set_xticklabels(groups, fontsize="small")
+    a.axhline(0.0, color="k", lw=0.8)
+    a.grid(True, axis="y", alpha=0.3)
+    return out
+
+
+def plot_paths(active, orders=None, ax=None):
+    """Per path: how each line of the active-control comparison changes each force of the objective.
+
+    Panels (grouped bars, one bar per line, passive the reference): the change of each path's band energy
+    (dB, + = less force) and of the summed objective; the worst in-band amplification of each path (dB, + =
+    more force than passive) with its frequency written on the bar and the :data:`PATH_WORSE_DB` threshold;
+    with ``orders``, the change of each path's energy over the engine speeds per order.
+
+    Parameters
+    ----------
+    active : dict
+        :meth:`ActiveControlComparison.to_dict <activemount.active.comparison.ActiveControlComparison.to_dict>`
+        (or the ``active_control`` section of a study's ``results.json``).
+    orders : dict, optional
+        :meth:`EngineOrderComparison.to_dict <activemount.active.comparison.EngineOrderComparison.to_dict>`.
+    ax : sequence of Axes, optional
+        Two (three with ``orders``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from ..active.comparison import PATH_WORSE_DB
+
+    lines = [ln for ln in active["lines"] if ln["kind"] != "passive"]
+    paths = list(active["objective"])
+    with_orders = orders is not None and any(o.get("per_output") for o in orders["orders"])
+    n = 3 if with_orders else 2
+    if ax is None:
+        fig, ax = figure_axes(None, n, 1, figsize=(10.0, 3.3 * n + 0.9), constrained_layout=False)
+        fig.subplots_adjust(left=0.08, right=0.98, top=1 - 0.9 / (3.3 * n + 0.9), bottom=0.06, hspace=0.42)
+    else:
+        fig = ax[0].figure
+    styles, k = [], 0
+    for ln in lines:
+        st = _line_style(ln["kind"], k)
+        k += ln["kind"] == "controller"
+        styles.append(st)
+    lo, hi = active["band_hz"]
+    series = [(ln["name"], [ln["reduction_db"]] + [ln["per_output"][p]["change_db"] for p in paths], st)
+              for ln, st in zip(lines, styles)]
+    _bars(ax[0], ["sum (objective)"] + paths, series)
+    ax[0].set_ylabel(f"band change {lo:g}-{hi:g} Hz\n(dB, + = less force)")
+    ax[0].set_title(f"Per path against passive, torque {active['torque_nm']:g} N m: band energy (top), worst "
+                    "in-band amplification (middle)", fontsize=9)
+    series = [(ln["name"], [ln["per_output"][p]["worst_in_band_db"] for p in paths], st)
+              for ln, st in zip(lines, styles)]
+    for (xi, v), ln in zip(_bars(ax[1], paths, series), lines):
+        for x, y, p in zip(xi, v, paths):
+            if np.isfinite(y) and y > PATH_WORSE_DB:
+                ax[1].annotate(f"{ln['per_output'][p]['worst_in_band_hz']:.3g} Hz", (x, y), xytext=(0, 2),
+                               textcoords="offset points", ha="center", va="bottom", fontsize=6, rotation=90)
+    ax[1].axhline(PATH_WORSE_DB, color="C3", ls=":", lw=1.2)
+    ax[1].annotate(f"+{PATH_WORSE_DB:g} dB: the path gets worse", (0.0, PATH_WORSE_DB), xycoords=("axes fraction",
+                   "data"), xytext=(4, 3), textcoords="offset points", ha="left", fontsize="x-small", color="C3")
+    top = np.nanmax([y for _, v in _finite(series) for y in v] + [PATH_WORSE_DB])
+    ax[1].set_ylim(top=1.25 * top + 1.0)
+    ax[1].set_ylabel(f"worst amplification {lo:g}-{hi:g} Hz\n(dB, + = more force)")
+    handles, labels = ax[0].get_legend_handles_labels()
+    if with_orders:
+        a = ax[2]
+        groups = [f"order {o['order']:g}\n{p}" for o in orders["orders"] for p in orders["objective"]]
+        names = list(orders["orders"][0]["per_output"])
+        oc = 0
+        series = []
+        for nm in names:
+            kind = orders["orders"][0]["lines"][nm]["kind"]
+            st = _line_style(kind, oc)
+            oc += kind == "controller"
+            series.append((nm, [o["per_output"][nm][p]["change_db"] for o in orders["orders"]
+                                for p in orders["objective"]], st))
+        _bars(a, groups, series)
+        rpm = orders["rpm"]
+        a.set_ylabel(f"change over {rpm[0]:.0f}-{rpm[-1]:.0f} rpm\n(dB, + = less force)")
+        a.set_title(f"Engine orders of {orders['engine']['name']}: each path's energy over the speeds", fontsize=9)
+        h2, l2 = a.get_legend_handles_labels()
+        for h, lab in zip(h2, l2):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 4), fontsize="x-small", frameon=False,
+               bbox_to_anchor=(0.5, 1.0))
+    return fig
+
+
+def _finite(series):
+    return [(lab, [y for y in v if y is not None and np.isfinite(y)]) for lab, v, _ in series]
