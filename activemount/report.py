@@ -339,7 +339,8 @@ def _paths(S, res, files):
                    "passive (dB, + = less force, the convention of the in-band reduction), its worst amplification "
                    f"in the band and over {wl:g}-{wh:g} Hz (dB, + = more force than passive) with the frequency. "
                    "The bound is computed over the band only. A path gets worse where its band energy rises or its "
-                   "force at one in-band frequency rises more than 1 dB above passive."))
+                   "force at one in-band frequency rises more than "
+                   f"{a.get('path_worse_db', 1.0):g} dB above passive."))
     paths = list(a["objective"])
     rows = []
     for ln in a["lines"]:

@@ -321,7 +321,8 @@ class ActiveControlComparison(Result):
                               torque_nm=self.torque_nm, amplification_band_hz=list(self.amplification_band_hz),
                               limits=self.limits, lines=[ln.to_dict() for ln in self.lines],
                               unconstrained=self.unconstrained, notes=self.notes, objective_weights=self.weights,
-                              objective_caps_db=self.caps_db, path_notes=self.path_notes))
+                              objective_caps_db=self.caps_db, path_notes=self.path_notes,
+                              path_worse_db=PATH_WORSE_DB))
 
     def summary(self):
         """Per line: in-band reduction, worst amplification, peak stroke against the limit, cavitation margin."""

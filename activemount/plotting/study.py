@@ -334,7 +334,7 @@ def plot_paths(active, orders=None, ax=None):
 
     Panels (grouped bars, one bar per line, passive the reference): the change of each path's band energy
     (dB, + = less force) and of the summed objective; the worst in-band amplification of each path (dB, + =
-    more force than passive) with its frequency written on the bar and the :data:`PATH_WORSE_DB` threshold;
+    more force than passive) with its frequency written on the bar and the threshold ``path_worse_db``;
     with ``orders``, the change of each path's energy over the engine speeds per order.
 
     Parameters
@@ -351,8 +351,7 @@ def plot_paths(active, orders=None, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    from ..active.comparison import PATH_WORSE_DB
-
+    threshold = active["path_worse_db"]
     lines = [ln for ln in active["lines"] if ln["kind"] != "passive"]
     paths = list(active["objective"])
     with_orders = orders is not None and any(o.get("per_output") for o in orders["orders"])
@@ -378,13 +377,13 @@ def plot_paths(active, orders=None, ax=None):
               for ln, st in zip(lines, styles)]
     for (xi, v), ln in zip(_bars(ax[1], paths, series), lines):
         for x, y, p in zip(xi, v, paths):
-            if np.isfinite(y) and y > PATH_WORSE_DB:
+            if np.isfinite(y) and y > threshold:
                 ax[1].annotate(f"{ln['per_output'][p]['worst_in_band_hz']:.3g} Hz", (x, y), xytext=(0, 2),
                                textcoords="offset points", ha="center", va="bottom", fontsize=6, rotation=90)
-    ax[1].axhline(PATH_WORSE_DB, color="C3", ls=":", lw=1.2)
-    ax[1].annotate(f"+{PATH_WORSE_DB:g} dB: the path gets worse", (0.0, PATH_WORSE_DB), xycoords=("axes fraction",
+    ax[1].axhline(threshold, color="C3", ls=":", lw=1.2)
+    ax[1].annotate(f"+{threshold:g} dB: the path gets worse", (0.0, threshold), xycoords=("axes fraction",
                    "data"), xytext=(4, 3), textcoords="offset points", ha="left", fontsize="x-small", color="C3")
-    top = np.nanmax([y for _, v in _finite(series) for y in v] + [PATH_WORSE_DB])
+    top = np.nanmax([y for _, v in _finite(series) for y in v] + [threshold])
     ax[1].set_ylim(top=1.25 * top + 1.0)
     ax[1].set_ylabel(f"worst amplification {lo:g}-{hi:g} Hz\n(dB, + = more force)")
     handles, labels = ax[0].get_legend_handles_labels()
