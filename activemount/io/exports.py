@@ -29,7 +29,7 @@ from .._version import __version__
 from ..errors import NotRealizableError, ParameterError, SystemFileError
 
 # The signal-unit and version helpers below serve the FMU and .mat writers; they are not public API.
-__all__ = ["PRESET_NAMES", "Exportable", "design_closed_loop", "exportable"]
+__all__ = ["PRESET_NAMES", "Exportable", "design_closed_loop", "discrete_matrices", "exportable"]
 
 #: Preset names accepted as a model, and the :mod:`activemount.mounts` attribute each stands for.
 PRESET_NAMES = {
@@ -134,13 +134,13 @@ class Exportable:
     """A model ready to be written: a linear StateSpace or the nonlinear hydraulic mount."""
 
     kind: str
-    """``"linear"`` or ``"nonlinear"``."""
+    """``"linear"`` (continuous time), ``"discrete"`` (a sampled controller, ``dt > 0``) or ``"nonlinear"``."""
     name: str
     """Short name (the FMU's model name, file names)."""
     description: str
     """What the model is and where it came from (one line)."""
     system: object = field(default=None, repr=False)
-    """The ``control.StateSpace`` (linear kind)."""
+    """The ``control.StateSpace`` (linear and discrete kinds)."""
     mount: object = field(default=None, repr=False)
     """The :class:`~activemount.mounts.NonlinearHydraulicMount` (nonlinear kind)."""
     element: bool = False
@@ -198,6 +198,58 @@ def design_closed_loop(result, name="closed_loop"):
     Acl, Bcl, Ccl, Dcl = lower_lft(P, K, len(y), nu)
     states = list(G.state_labels) + [f"controller_{i}" for i in range(K.nstates)]
     return control.ss(Acl, Bcl, Ccl, Dcl, inputs=w, outputs=outs + u, states=states, name=name)
+
+
+def discrete_matrices(sys, where):
+    """``(A, B, C, D, dt)`` of a discrete-time state space, checked for export.
+
+    The difference equations ``x[k+1] = A x[k] + B y[k]``, ``u[k] = C x[k] + D y[k]``
+    of a sampled controller with its inputs ``y`` (measured signals) and outputs
+    ``u`` (commands) held over each sample period ``dt``.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Discrete time with a numeric sample period (``dt > 0``; python-control's
+        ``dt=True``, a sample period left unspecified, cannot be exported).
+    where : str
+        The caller, for messages.
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+        Float arrays of shapes ``(n, n)``, ``(n, m)``, ``(p, n)``, ``(p, m)``.
+    dt : float
+        The sample period (s).
+
+    Raises
+    ------
+    ParameterError
+        Continuous time, an unspecified or non-positive sample period,
+        non-finite matrices, repeated signal names, no inputs or no outputs.
+    """
+    import numpy as np
+
+    dt = sys.dt
+    if dt is None or dt is True or isinstance(dt, bool) or not float(dt) > 0.0 or not np.isfinite(float(dt)):
+        what = f"dt = {dt!r}" if dt is None or isinstance(dt, bool) or dt != 0 else "continuous time (dt = 0)"
+        raise ParameterError(f"{where}: a discrete controller needs a sample period dt > 0 in seconds; the "
+                             f"StateSpace {sys.name!r} has {what}")
+    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
+    if m == 0 or p == 0:
+        raise ParameterError(f"{where}: the discrete controller {sys.name!r} has {m} inputs and {p} outputs; it "
+                             "needs at least one of each")
+    mats = (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
+            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
+    for key, M in zip("ABCD", mats):
+        if not np.all(np.isfinite(M)):
+            raise ParameterError(f"{where}: matrix {key} of the discrete controller {sys.name!r} is not finite")
+    names = list(sys.input_labels) + list(sys.output_labels)
+    dup = sorted({s for s in names if names.count(s) > 1})
+    if dup:
+        raise ParameterError(f"{where}: the discrete controller {sys.name!r} repeats the signal names "
+                             f"{', '.join(dup)}; inputs and outputs must be named uniquely")
+    return (*mats, float(dt))
 
 
 def _preset(name):
@@ -271,9 +323,10 @@ def exportable(model, *, amplitude_mm=None, regime="low", name=None):
         a :class:`~activemount.mounts.QuasiLinearMount` (with ``amplitude_mm``),
         a :class:`~activemount.mounts.NonlinearHydraulicMount`, a
         :class:`~activemount.system.MountingSystem` (its plant), a
-        :class:`~activemount.synthesis.DesignResult` (its closed loop) or a
-        continuous-time ``control.StateSpace`` with named signals; an
-        :class:`Exportable` is returned as it is.
+        :class:`~activemount.synthesis.DesignResult` (its closed loop), a
+        continuous-time ``control.StateSpace`` with named signals, or a
+        discrete-time one (``dt > 0``: a sampled controller ``u = K y``, kind
+        ``"discrete"``); an :class:`Exportable` is returned as it is.
     amplitude_mm : float, optional
         Amplitude (mm) at which a quasi-linear mount is taken; refused for
         every other model.
@@ -345,9 +398,15 @@ def exportable(model, *, amplitude_mm=None, regime="low", name=None):
         return Exportable("linear", label, description or f"closed loop of design {model.name!r}",
                           system=design_closed_loop(model))
     if isinstance(model, control.StateSpace):
-        if not model.isctime(strict=True):
-            raise ParameterError("exportable: the StateSpace must be continuous time (dt = 0)")
-        return Exportable("linear", label, description or f"state space {model.name}", system=model)
+        if model.isctime(strict=True):
+            return Exportable("linear", label, description or f"state space {model.name}", system=model)
+        _, _, _, _, dt = discrete_matrices(model, "exportable")
+        if not (name or default_name):  # the system's own name, unless python-control made it up (sys[3])
+            label = _identifier(model.name if model.name and not re.fullmatch(r"sys\[\d+\].*", model.name)
+                                else "controller")
+        return Exportable("discrete", label, description or (
+            f"discrete-time controller {model.name} (sample period {dt:.17g} s): "
+            f"{', '.join(model.input_labels)} -> {', '.join(model.output_labels)}"), system=model)
     raise ParameterError(f"exportable: model {model!r:.80} cannot be exported; a model is {_KNOWN}, or an "
                          "element, QuasiLinearMount, NonlinearHydraulicMount, MountingSystem, DesignResult or "
                          "control.StateSpace")

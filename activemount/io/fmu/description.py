@@ -29,8 +29,10 @@ UNITS = {
 #: Unit of the time derivative of a state in each unit.
 _DERIVATIVE_UNITS = {"m": "m/s", "m/s": "m/s2", "rad": "rad/s", "rad/s": "rad/s2"}
 
-#: Real-variable kinds, as numbered in csrc/am_model.h.
-KINDS = {"input": 0, "output": 1, "state": 2, "state_calculated": 3, "derivative": 4, "fixed": 5, "tunable": 6}
+#: Real-variable kinds, as numbered in csrc/am_model.h.  A discrete controller's state (``discrete_state``:
+#: variability discrete, initial exact) is set like a continuous state, before initialization ends.
+KINDS = {"input": 0, "output": 1, "state": 2, "state_calculated": 3, "derivative": 4, "fixed": 5, "tunable": 6,
+         "discrete_state": 2}
 
 
 def derivative_unit(unit, dimensionless=False):
@@ -58,6 +60,8 @@ class Variable:
     """1-based index of the state whose derivative this is."""
     dependencies: list | None = field(default=None, repr=False)
     """1-based indices of the knowns an output depends on (``None``: all)."""
+    discrete: bool = False
+    """An output that changes at communication points only (variability discrete: a sampled controller's)."""
 
     @property
     def causality(self):
@@ -68,11 +72,11 @@ class Variable:
     def variability(self):
         if self.kind in ("fixed", "tunable"):
             return self.kind
-        return "continuous"
+        return "discrete" if self.discrete or self.kind == "discrete_state" else "continuous"
 
     @property
     def initial(self):
-        return {"state": "exact", "state_calculated": "calculated"}.get(self.kind)
+        return {"state": "exact", "state_calculated": "calculated", "discrete_state": "exact"}.get(self.kind)
 
 
 def _num(v):
@@ -84,8 +88,9 @@ def _num(v):
 
 
 def model_description(*, model_name, identifier, description, variables, sources, step_size_s, stop_time_s,
-                      tolerance, version, n_states):
-    """``modelDescription.xml`` text (FMI 2.0, model exchange and co-simulation).
+                      tolerance, version, n_states, cosimulation_only=False,
+                      log_events="recomputed discretisations (debug logging)"):
+    """``modelDescription.xml`` text (FMI 2.0, model exchange and co-simulation, or co-simulation only).
 
     Parameters
     ----------
@@ -97,10 +102,16 @@ def model_description(*, model_name, identifier, description, variables, sources
     sources : list of str
         C files under ``sources/`` that build the binary.
     step_size_s, stop_time_s, tolerance : float
-        The default experiment.
+        The default experiment (``tolerance`` ``None``: none stated).
     version : str
         activemount's version (the model version and the generation tool).
     n_states : int
+    cosimulation_only : bool
+        A sampled (discrete-time) model: co-simulation only, at the fixed
+        communication step ``step_size_s``, inputs held over the step (no
+        variable step size, no input interpolation).
+    log_events : str
+        What the ``logEvents`` category reports.
 
     Returns
     -------
@@ -116,9 +127,13 @@ def model_description(*, model_name, identifier, description, variables, sources
         "numberOfEventIndicators": "0"})
     common = {"modelIdentifier": identifier, "canGetAndSetFMUstate": "false", "canSerializeFMUstate": "false",
                   "providesDirectionalDerivative": "false", "canNotUseMemoryManagementFunctions": "false"}
-    for tag, extra in (("ModelExchange", {"completedIntegratorStepNotNeeded": "true"}),
-                       ("CoSimulation", {"canHandleVariableCommunicationStepSize": "true",
-                                             "canInterpolateInputs": "true", "maxOutputDerivativeOrder": "0"})):
+    interfaces = [("ModelExchange", {"completedIntegratorStepNotNeeded": "true"}),
+                  ("CoSimulation", {"canHandleVariableCommunicationStepSize": "true",
+                                    "canInterpolateInputs": "true", "maxOutputDerivativeOrder": "0"})]
+    if cosimulation_only:
+        interfaces = [("CoSimulation", {"canHandleVariableCommunicationStepSize": "false",
+                                        "canInterpolateInputs": "false", "maxOutputDerivativeOrder": "0"})]
+    for tag, extra in interfaces:
         el = ET.SubElement(root, tag, dict(common, **extra))
         files = ET.SubElement(el, "SourceFiles")
         for s in sources:
@@ -131,10 +146,12 @@ def model_description(*, model_name, identifier, description, variables, sources
             ET.SubElement(el, "BaseUnit", {k: str(e) for k, e in UNITS[u].items()})
     cats = ET.SubElement(root, "LogCategories")
     for c, text in (("logStatusError", "errors: bad calls, bad parameter values, integrator failures"),
-                    ("logEvents", "recomputed discretisations (debug logging)")):
+                    ("logEvents", log_events)):
         ET.SubElement(cats, "Category", name=c, description=text)
-    ET.SubElement(root, "DefaultExperiment", startTime="0.0", stopTime=_num(stop_time_s), tolerance=_num(tolerance),
-                  stepSize=_num(step_size_s))
+    experiment = {"startTime": "0.0", "stopTime": _num(stop_time_s)}
+    if tolerance is not None:
+        experiment["tolerance"] = _num(tolerance)
+    ET.SubElement(root, "DefaultExperiment", experiment, stepSize=_num(step_size_s))
     mv = ET.SubElement(root, "ModelVariables")
     counters = {"Real": 0, "Integer": 0, "Boolean": 0}
     for v in variables:

@@ -1,4 +1,5 @@
-"""``export_fmu``: an FMI 2.0 FMU (model exchange and co-simulation) of a mount block, the plant or a closed loop."""
+"""``export_fmu``: an FMI 2.0 FMU of a mount block, the plant, a closed loop (model exchange and co-simulation)
+or a discrete-time controller (co-simulation, one communication step per sample)."""
 
 from __future__ import annotations
 
@@ -37,7 +38,8 @@ class FmuExport:
     model_name: str
     """FMI model name (also the model identifier: the binary's and the sources' name)."""
     kind: str
-    """``"linear"`` (state space) or ``"nonlinear"`` (the nonlinear hydraulic mount)."""
+    """``"linear"`` (state space), ``"discrete"`` (a sampled controller) or ``"nonlinear"`` (the nonlinear
+    hydraulic mount)."""
     description: str
     """The model description stored in ``modelDescription.xml``."""
     guid: str
@@ -53,7 +55,13 @@ class FmuExport:
     platform: str | None = None
     """Folder of the compiled binary (``linux64``, ...), ``None`` for a source-only FMU."""
     step_size_s: float = DEFAULT_STEP_SIZE_S
-    """Default communication step (s) of the default experiment."""
+    """Default communication step (s) of the default experiment; a discrete controller's sample period, the
+    only step it accepts."""
+
+    @property
+    def interfaces(self):
+        """FMI interfaces of the FMU: ``["CoSimulation"]`` for a discrete controller, else both."""
+        return ["CoSimulation"] if self.kind == "discrete" else ["ModelExchange", "CoSimulation"]
 
     def to_dict(self):
         """JSON-ready summary."""
@@ -61,21 +69,25 @@ class FmuExport:
                 "description": self.description, "guid": self.guid,
                 "inputs": [list(x) for x in self.inputs], "outputs": [list(x) for x in self.outputs],
                 "n_states": self.n_states, "n_parameters": self.n_parameters, "platform": self.platform,
-                "step_size_s": self.step_size_s, "fmi_version": "2.0",
-                "interfaces": ["ModelExchange", "CoSimulation"]}
+                "step_size_s": self.step_size_s, "fmi_version": "2.0", "interfaces": self.interfaces}
 
     def summary(self):
         """What was written, in a few lines."""
         def sig(xs):
             return ", ".join(f"{n} [{u}]" if u else n for n, u in xs)
         binary = f"binary for {self.platform}" if self.platform else "source only (no binary)"
+        if self.kind == "discrete":
+            interfaces = "co-simulation (discrete controller, one communication step = one sample)"
+            step = f"sample period {self.step_size_s:.17g} s ({1.0 / self.step_size_s:.10g} Hz)"
+        else:
+            interfaces, step = "model exchange + co-simulation", f"default step {self.step_size_s:g} s"
         return "\n".join([
-            f"{self.path}: FMI 2.0 model exchange + co-simulation, {binary}",
+            f"{self.path}: FMI 2.0 {interfaces}, {binary}",
             f"  model      {self.model_name}: {self.description}",
             f"  inputs     {sig(self.inputs)}",
             (f"  outputs    {sig(self.outputs) if len(self.outputs) <= 12 else sig(self.outputs[:12]) + ', ...'}"
             f" ({len(self.outputs)})"),
-            f"  states     {self.n_states}, parameters {self.n_parameters}, default step {self.step_size_s:g} s",
+            f"  states     {self.n_states}, parameters {self.n_parameters}, {step}",
         ])
 
     def __str__(self):
@@ -87,7 +99,13 @@ def _documentation(spec, variables, step_size_s):
                      f"<td>{html.escape(v.description)}</td></tr>" for v in variables
                      if v.kind in ("input", "output") or (v.causality == "parameter" and v.name[:2] not in (
                          "A[", "B[", "C[", "D[")))
-    if spec.kind == "linear":
+    if spec.kind == "discrete":
+        method = ("Co-simulation only, one communication step = one sample period "
+                  f"{step_size_s:.17g} s: at each communication point t_k the master sets the inputs y[k] and "
+                  "reads the outputs u[k] = C x[k] + D y[k]; fmi2DoStep(t_k, dt) advances the state "
+                  "x[k+1] = A x[k] + B y[k] with the inputs held over the step.  Another step size is refused.  "
+                  "Until the master sets new inputs, the outputs read after a step are C x[k+1] + D y[k].")
+    elif spec.kind == "linear":
         method = ("Model exchange: dx/dt = A x + B u, y = C x + D u.  Co-simulation: the exact solution for an "
                   "input held over the step, or linear over it when the master sets input derivatives "
                   f"(matrices for the default step {step_size_s:g} s computed at export, others in the FMU).")
@@ -101,9 +119,17 @@ def _documentation(spec, variables, step_size_s):
             "<p>Exported by activemount; equations in its docs/theory.md.</p></body></html>\n")
 
 
-def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_size_s=DEFAULT_STEP_SIZE_S,
+def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_size_s=None,
                compile=True, timeout_s=600.0):
-    """Export a model as an FMI 2.0 FMU for model exchange and co-simulation.
+    """Export a model as an FMI 2.0 FMU for model exchange and co-simulation (a discrete controller: co-simulation).
+
+    A discrete-time ``control.StateSpace`` (``dt > 0``, a sampled controller
+    ``u = K y``) becomes a co-simulation FMU whose communication step is its
+    sample period: at each communication point the master sets the inputs
+    ``y[k]`` and reads ``u[k] = C x[k] + D y[k]``; ``fmi2DoStep`` advances
+    ``x[k+1] = A x[k] + B y[k]``.  It has no model-exchange interface (a
+    sampled system has no derivatives to integrate) and refuses any other
+    step size.
 
     Parameters
     ----------
@@ -114,7 +140,8 @@ def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_
         ``amplitude_mm``), the :class:`~activemount.mounts.NonlinearHydraulicMount`,
         a :class:`~activemount.system.MountingSystem` (its 6-DOF plant), a
         :class:`~activemount.synthesis.DesignResult` (the closed loop), a
-        continuous-time ``control.StateSpace``, a preset name or a file; see
+        continuous-time ``control.StateSpace``, a discrete-time one (a
+        controller, ``dt > 0``), a preset name or a file; see
         :func:`activemount.io.exports.exportable`.
     path : str or Path
         Output file, ending in ``.fmu``; its folder must exist.
@@ -124,9 +151,11 @@ def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_
         Fit regime when the model is a measured-stiffness CSV file.
     name : str, optional
         Model name (default from the preset, file or object).
-    step_size_s : float
-        Default communication step (s); for a linear model the FMU carries its
-        exact discretisation for this step (other steps are computed in the FMU).
+    step_size_s : float, optional
+        Default communication step (s), :data:`DEFAULT_STEP_SIZE_S` when not
+        given; for a linear model the FMU carries its exact discretisation for
+        this step (other steps are computed in the FMU).  A discrete
+        controller's step is its sample period ``dt``: another value is refused.
     compile : bool
         Build the binary for this platform (needs CMake and a C compiler);
         ``False`` writes a source-only FMU.
@@ -140,7 +169,8 @@ def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_
     Raises
     ------
     ParameterError
-        Unknown model, a model that cannot be exported, a bad output path.
+        Unknown model, a model that cannot be exported, a bad output path, a
+        step size other than a discrete controller's sample period.
     ToolchainError
         No C compiler or no CMake (with ``compile=True``).
     BuildError
@@ -154,20 +184,37 @@ def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_
     >>> fmu.path.name, fmu.inputs, fmu.outputs       # signal names and SI units; compile=True builds the binary
     ('mount_D.fmu', [('x', 'm'), ('x_dot', 'm/s')], [('F_T', 'N')])
     """
+    from ...errors import ParameterError
     from ..exports import exportable, package_version
     from .build import CSRC, check_output_path, write_fmu
     from .description import model_description
+    from .discrete import DISCRETE_SOURCES, discrete_sources, discrete_variables
     from .linear import LINEAR_SOURCES, linear_sources, linear_variables
     from .nonlinear import NONLINEAR_SOURCES, nonlinear_sources, nonlinear_variables
 
-    step_size_s = check("step_size_s", step_size_s, shape=(), positive=True, upper=1.0, where="export_fmu")
+    if step_size_s is not None:
+        step_size_s = check("step_size_s", step_size_s, shape=(), positive=True, upper=1.0, where="export_fmu")
     timeout_s = check("timeout_s", timeout_s, shape=(), positive=True, where="export_fmu")
     out = check_output_path(path, ".fmu")
     spec = exportable(model, amplitude_mm=amplitude_mm, regime=regime, name=name)
-    if spec.kind == "linear":
+    discrete = spec.kind == "discrete"
+    tolerance, stop_time_s = DEFAULT_TOLERANCE, 1.0
+    if discrete:
+        dt = float(spec.system.dt)
+        if step_size_s is not None and step_size_s != dt:
+            raise ParameterError(f"export_fmu: parameter 'step_size_s' = {step_size_s!r} differs from the discrete "
+                                 f"controller's sample period dt = {dt!r} s; its FMU steps at dt only (leave "
+                                 "step_size_s out, or discretise the controller for the step you want)")
+        step_size_s, tolerance = dt, None  # nothing is integrated: no tolerance
+        stop_time_s = max(1.0, 10.0 * dt)
+        variables, fixed, generate = discrete_variables(spec), DISCRETE_SOURCES, discrete_sources
+        n_states = spec.system.nstates
+    elif spec.kind == "linear":
+        step_size_s = DEFAULT_STEP_SIZE_S if step_size_s is None else step_size_s
         variables, fixed, generate = linear_variables(spec), LINEAR_SOURCES, linear_sources
         n_states = spec.system.nstates
     else:
+        step_size_s = DEFAULT_STEP_SIZE_S if step_size_s is None else step_size_s
         variables, fixed, generate = nonlinear_variables(spec), NONLINEAR_SOURCES, nonlinear_sources
         n_states = len(spec.mount.state_names)
     sources = list(fixed)
@@ -175,7 +222,10 @@ def export_fmu(model, path, *, amplitude_mm=None, regime="low", name=None, step_
     description = f"{spec.description}; exported by activemount {version}"
     xml, guid = model_description(model_name=spec.name, identifier=spec.name, description=description,
                                   variables=variables, sources=sources, step_size_s=step_size_s,
-                                  stop_time_s=1.0, tolerance=DEFAULT_TOLERANCE, version=version, n_states=n_states)
+                                  stop_time_s=stop_time_s, tolerance=tolerance, version=version, n_states=n_states,
+                                  cosimulation_only=discrete,
+                                  log_events="none (a discrete controller logs errors only)" if discrete else
+                                  "recomputed discretisations (debug logging)")
     files = {"modelDescription.xml": xml, "documentation/index.html": _documentation(spec, variables, step_size_s)}
     for f in (*fixed, "am_model.h"):
         files[f"sources/{f}"] = (CSRC / f).read_text(encoding="utf-8")

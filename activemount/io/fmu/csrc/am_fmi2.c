@@ -7,6 +7,11 @@
  * communication step unless fmi2SetRealInputDerivatives (order 1) gives its
  * slope, in which case the input is taken linear over the step
  * (canInterpolateInputs).  Setting a value again clears its slope.
+ *
+ * A sampled model (am_config.h defines AM_COSIMULATION_ONLY: a discrete-time
+ * controller) is co-simulation only: it refuses model exchange at
+ * instantiation and input derivatives, since its inputs are sampled at each
+ * communication point and held over the step.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -133,6 +138,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                "fmi2Instantiate: GUID %s does not match this binary's " AM_GUID, fmuGUID ? fmuGUID : "(none)");
         return NULL;
     }
+#ifdef AM_COSIMULATION_ONLY
+    if (fmuType != fmi2CoSimulation) {
+        am_log(&tmp, fmi2Error, "logStatusError",
+               "fmi2Instantiate: this FMU is a sampled (discrete-time) model: co-simulation only, no model exchange");
+        return NULL;
+    }
+#endif
     m = (AmInstance *)am_alloc(&tmp, 1, sizeof(AmInstance));
     if (!m) return NULL;
     memset(m, 0, sizeof *m);
@@ -439,6 +451,10 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
                                        const fmi2Integer order[], const fmi2Real value[]) {
     size_t k;
     CHECK_INSTANCE(c);
+#ifdef AM_COSIMULATION_ONLY
+    if (nvr) return fail(m, "%s: the inputs are sampled and held over each step (canInterpolateInputs=false)",
+                         "fmi2SetRealInputDerivatives");
+#endif
     for (k = 0; k < nvr; k++) {
         if (vr[k] >= (fmi2ValueReference)AM_NR || am_r_kind[vr[k]] != AM_KIND_INPUT)
             return fail(m, "%s: value reference is not an input", "fmi2SetRealInputDerivatives");

@@ -1,6 +1,7 @@
 /*
  * Interface between the FMI 2.0 wrapper (am_fmi2.c) and one model of activemount
- * (am_linear.c: a linear state space; am_nonlinear.c: the nonlinear hydraulic mount).
+ * (am_linear.c: a linear state space; am_nonlinear.c: the nonlinear hydraulic mount;
+ * am_discrete.c: a discrete-time controller).
  *
  * The generated header am_config.h sets the sizes, the start values and the kind of
  * every variable.  Real variables are stored in one array indexed by their value
