@@ -5,6 +5,7 @@ Tests import them with ``from helpers import ...`` (never from ``conftest`` or f
 from __future__ import annotations
 
 import dataclasses
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -276,3 +277,69 @@ def softened_transverse():
     front = dataclasses.replace(rate(front, 2, 22451.5), orientation_deg=[40.5653, 0.0, 0.0])
     rear = dataclasses.replace(rate(rear, 1, 20e3), orientation_deg=[45.0, 0.0, 0.0])
     return s.replace(mounts=(engine, transmission, front, rear))
+
+
+# ----------------------------------------------------------------- discrete controllers
+def discrete_response(sys, U, x0=None):
+    """Outputs and states of ``x[k+1] = A x[k] + B y[k]``, ``u[k] = C x[k] + D y[k]`` by direct recursion (numpy).
+
+    ``U`` holds the inputs ``y[k]`` as columns; returns ``(outputs, states)`` with one column per sample
+    (``states[:, k]`` is ``x[k]``, from ``x0``, zero by default).
+    """
+    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
+    A, B = np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m)
+    C, D = np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m)
+    U = np.atleast_2d(np.asarray(U, float))
+    X = np.zeros((n, U.shape[1]))
+    Y = np.zeros((p, U.shape[1]))
+    x = np.zeros(n) if x0 is None else np.asarray(x0, float)
+    for k in range(U.shape[1]):
+        X[:, k] = x
+        Y[:, k] = C @ x + D @ U[:, k]
+        x = A @ x + B @ U[:, k]
+    return Y, X
+
+
+def peak_rel_err(actual, reference):
+    """Largest error over outputs, each relative to its reference's peak (rows are outputs)."""
+    a, r = np.atleast_2d(actual), np.atleast_2d(reference)
+    peak = np.max(np.abs(r), axis=1)
+    return float(np.max(np.max(np.abs(a - r), axis=1) / peak))
+
+
+@functools.lru_cache(maxsize=None)
+def discrete_controllers():
+    """Discrete controllers to export, by id: the shipped single-DOF H-infinity design's controller sampled at
+    10 kHz (zero-order hold: no feedthrough; Tustin: a feedthrough D), a 2 x 2 controller with named plant
+    signals (4 states, 5 kHz, poles inside radius 0.97) and a static gain (no state)."""
+    import control
+
+    from activemount.io.design import run_design
+
+    K = run_design(REPO / "designs" / "sdof_hinf.toml").controller
+    out = {}
+    for method in ("zoh", "tustin"):
+        Kd = control.c2d(K, 1e-4, method)
+        out[f"sdof-{method}"] = control.ss(Kd.A, Kd.B, Kd.C, Kd.D, 1e-4, inputs=["F_T"], outputs=["u"],
+                                           name=f"sdof_{method}")
+    rng = np.random.default_rng(24)
+    Q = rng.normal(size=(4, 4))
+    radius, angle = np.array([0.97, 0.9]), np.array([0.05, 0.3])
+    blocks = np.zeros((4, 4))
+    for i, (r, a) in enumerate(zip(radius, angle)):
+        blocks[2 * i:2 * i + 2, 2 * i:2 * i + 2] = r * np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    A = Q @ blocks @ np.linalg.inv(Q)
+    out["mimo"] = control.ss(A, rng.normal(size=(4, 2)), rng.normal(size=(2, 4)) * 1e-3,
+                             rng.normal(size=(2, 2)) * 1e-4, 2e-4, inputs=["engine_Fr", "front_Fr"],
+                             outputs=["engine_u", "front_u"], name="mimo")
+    out["static"] = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[-2.5e-5]], 1e-3,
+                               inputs=["F_T"], outputs=["u"], name="static")
+    return out
+
+
+def discrete_test_inputs(sys, n_samples=400, seed=7):
+    """Test inputs of a discrete controller, by id: a unit step of 100 N on every input, a random sequence."""
+    t = np.arange(n_samples)
+    step = np.where(t >= 3, 100.0, 0.0) * np.ones((sys.ninputs, 1))
+    rand = np.random.default_rng(seed).normal(scale=100.0, size=(sys.ninputs, n_samples))
+    return {"step": step, "random": rand}
