@@ -86,3 +86,132 @@ def test_missing_compiler_one_line_exit_2(tmp_path, capsys, monkeypatch):
     assert rc == 2 and out == "" and err.count("\n") == 1
     assert "no C compiler found: searched $CC (not set) and cc, gcc, clang on PATH" in err and "--source-only" in err
     assert not (tmp_path / "m.fmu").exists()
+
+
+# ------------------------------------------------------------------ export controller
+DESIGN = REPO / "designs" / "sdof_hinf.toml"
+
+
+class _Result:
+    """What run_design returns after the [implementation] table exists: the attributes the command reads."""
+
+    def __init__(self, implementation):
+        from helpers import discrete_controllers
+
+        self.implementation = implementation
+        self.name = "SDOF H-infinity"
+        self.controller = discrete_controllers()["sdof-zoh"]  # never read unless --sample-rate-hz
+
+
+@pytest.fixture
+def implemented(monkeypatch):
+    """run_design returning a result whose implementation is the Tustin-sampled single-DOF controller."""
+    from helpers import discrete_controllers
+
+    K = discrete_controllers()["sdof-tustin"]
+    monkeypatch.setattr("activemount.io.design.run_design", lambda path: _Result(K))
+    return K
+
+
+@pytest.mark.parametrize("fmt", ["fmu", "mat", "c"])
+def test_controller_of_a_design_in_each_format(tmp_path, capsys, implemented, fmt):
+    from helpers import discrete_response, discrete_test_inputs, peak_rel_err
+
+    K = implemented
+    out = tmp_path / f"k.{fmt}"
+    rc, text, err = run_cli(capsys, "export", "controller", str(DESIGN), "--format", fmt, "--out", str(out),
+                            "--json")
+    assert rc == 0 and err == ""
+    d = json.loads(text)
+    assert "its [implementation]" in d["controller"] and "SDOF H-infinity" in d["controller"]
+    if fmt == "fmu":
+        assert validate_fmu(str(out)) == [] and d["interfaces"] == ["CoSimulation"] and d["step_size_s"] == 1e-4
+        U = discrete_test_inputs(K)["step"][:, :100]
+        t = np.arange(U.shape[1]) * 1e-4
+        sig = np.array(list(zip(t, U[0])), dtype=[("time", float), ("F_T", float)])
+        res = fmpy.simulate_fmu(str(out), input=sig, output_interval=1e-4, stop_time=t[-1], output=["u"])
+        _, X = discrete_response(K, U)
+        expect = (np.asarray(K.C) @ X + np.asarray(K.D) @ np.hstack([U[:, :1], U[:, :-1]]))[0]
+        # the recorded output after each step (fmpy's order), the recursion in double: as tests/test_io_controller
+        assert peak_rel_err(res["u"], expect) < 1e-12
+    elif fmt == "mat":
+        m = scipy.io.loadmat(out)
+        assert float(m["Ts"][0, 0]) == 1e-4 and np.array_equal(m["A"], np.asarray(K.A))
+    else:
+        assert (tmp_path / "k.h").is_file() and d["precision"] == "double" and d["sample_rate_hz"] == 1e4
+        assert "sdof_hinf.toml), its" in (tmp_path / "k.h").read_text()  # what it is, in the first comment
+
+
+def test_controller_float_c_with_a_name(tmp_path, capsys, implemented):
+    rc, text, err = run_cli(capsys, "export", "controller", str(DESIGN), "--format", "c", "--precision", "float",
+                            "--name", "engine_ctl", "--out", str(tmp_path / "ctl.c"))
+    assert rc == 0 and err == "" and "C99 difference equations in float" in text
+    assert "void engine_ctl_step(engine_ctl_state *state" in (tmp_path / "ctl.h").read_text()
+
+
+def test_controller_discretised_here_keeps_the_dc_gain_and_says_what_it_is(tmp_path, capsys):
+    # the real design (no [implementation] needed): the continuous controller, Tustin at 10 kHz.  The bilinear
+    # map sends s = 0 to z = 1, so the discrete DC gain C (I - A)^-1 B + D is the continuous one D - C A^-1 B.
+    from activemount.io.design import run_design
+
+    out = tmp_path / "k.mat"
+    rc, text, err = run_cli(capsys, "export", "controller", str(DESIGN), "--format", "mat", "--out", str(out),
+                            "--sample-rate-hz", "10000")
+    assert rc == 0 and err == ""
+    assert "discretised here, tustin at 10000 Hz: not the design's [implementation]" in text
+    m = scipy.io.loadmat(out)
+    assert float(m["Ts"][0, 0]) == 1e-4 and [str(c[0]) for c in m["InputName"].ravel()] == ["F_T"]
+    K = run_design(DESIGN).controller
+    A, B, C, D = (np.asarray(getattr(K, k)) for k in "ABCD")
+    dc = D - C @ np.linalg.solve(A, B)
+    dc_d = m["D"] + m["C"] @ np.linalg.solve(np.eye(len(m["A"])) - m["A"], m["B"])
+    # both solves are of well-conditioned 5 x 5 systems (cond(I - A_d) ~ 1e5): 1e-9 is round-off with margin
+    assert dc_d == pytest.approx(dc, rel=1e-9)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--format", "fmu", "--out", "{tmp}/k.fmu"], r"design file .*sdof_hinf.toml has no \[implementation\] table"),
+    (["--out", "{tmp}/k.fmu"], r"give --format fmu, mat or c"),
+    (["--format", "fmu", "--precision", "float", "--out", "{tmp}/k.fmu"], r"--precision do not apply"),
+    (["--format", "mat", "--source-only", "--out", "{tmp}/k.mat"], r"--source-only do not apply"),
+    (["--format", "c", "--step-size", "1e-3", "--out", "{tmp}/k.c"], r"--step-size do not apply"),
+    (["--format", "c", "--discretisation", "zoh", "--out", "{tmp}/k.c"], r"--discretisation do not apply"),
+    (["--format", "c", "--sample-rate-hz", "-5", "--out", "{tmp}/k.c"], r"--sample-rate-hz -5: must be a positive"),
+    (["--format", "c", "--out", "{tmp}/k.fmu"], r"must end in \.c"),
+    (["--format", "fmu", "--out", "{tmp}/no/k.fmu"], r"output folder '.*/no' does not exist"),
+], ids=["no-implementation", "no-format", "precision-for-fmu", "source-only-for-mat", "step-size", "discretisation",
+        "bad-rate", "suffix", "missing-folder"])
+def test_controller_bad_input_one_line_exit_2(tmp_path, capsys, monkeypatch, argv, match):
+    from helpers import assert_one_line_error
+
+    calls = []
+    monkeypatch.setattr("activemount.io.design.run_design", lambda path: calls.append(path) or _Result(None))
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    rc, out, err = run_cli(capsys, "export", "controller", str(DESIGN), *argv)
+    assert_one_line_error(rc, out, err, match)
+    assert list(tmp_path.iterdir()) == []
+    assert calls == ([DESIGN.as_posix()] if "implementation" in match else [])  # paths checked before the design
+
+
+def test_controller_read_only_header_is_refused_before_the_design_runs(tmp_path, capsys, monkeypatch):
+    import os
+
+    from helpers import assert_one_line_error
+
+    monkeypatch.setattr("activemount.io.design.run_design", lambda path: pytest.fail("the design ran"))
+    header = tmp_path / "k.h"
+    header.write_text("keep\n")
+    os.chmod(header, 0o444)
+    if os.access(header, os.W_OK):  # root writes read-only files: the rule cannot be shown here
+        pytest.skip("running as a user who can write read-only files")
+    rc, out, err = run_cli(capsys, "export", "controller", str(DESIGN), "--format", "c", "--out",
+                           str(tmp_path / "k.c"))
+    assert_one_line_error(rc, out, err, r"k\.h': the file exists and is not writable")
+    assert header.read_text() == "keep\n" and not (tmp_path / "k.c").exists()
+
+
+def test_controller_option_on_a_model_export_is_refused(tmp_path, capsys):
+    from helpers import assert_one_line_error
+
+    rc, out, err = run_cli(capsys, "export", "fmu", "mount_D", "--format", "c", "--out", str(tmp_path / "m.fmu"))
+    assert_one_line_error(rc, out, err, r"--format apply to 'export controller' only")
