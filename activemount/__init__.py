@@ -60,6 +60,7 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".io.shipped": ["copy_examples"],
     ".io.fmu.export": ["export_fmu"],
     ".io.matlab": ["export_mat"],
+    ".io.c_source": ["export_c"],
     ".study": ["run_study"],
 }, deprecated=moved_names(__name__))
 

@@ -307,7 +307,7 @@ def peak_rel_err(actual, reference):
     return float(np.max(np.max(np.abs(a - r), axis=1) / peak))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def discrete_controllers():
     """Discrete controllers to export, by id: the shipped single-DOF H-infinity design's controller sampled at
     10 kHz (zero-order hold: no feedthrough; Tustin: a feedthrough D), a 2 x 2 controller with named plant

@@ -1,4 +1,4 @@
-"""Export of a discrete controller: the co-simulation FMU (in fmpy) and the .mat file reproduce its difference equations.
+"""Export of a discrete controller: its co-simulation FMU (in fmpy) and .mat file reproduce its difference equations.
 
 References: the direct recursion ``x[k+1] = A x[k] + B y[k]``, ``u[k] = C x[k] + D y[k]`` in numpy
 (:func:`helpers.discrete_response`) and python-control's ``forced_response`` of the discrete system.

@@ -618,10 +618,10 @@ def test_source_only_fmu_builds_elsewhere_with_fmpy(tmp_path):
     ("mount_D", {"amplitude_mm": 1.0}, "quasi-linear"),
     (STIFFNESS, {}, "amplitude"),
     (TabulatedElement([0.0, 100.0], [1e5, 2e5], [10.0, 20.0]), {}, "state-space"),
-    (control.ss(-1.0, 1.0, 1.0, 0.0, dt=0.1), {}, "continuous time"),
+    (control.ss(-1.0, 1.0, 1.0, 0.0, dt=True), {}, r"sample period dt > 0 in seconds.*dt = True"),
     (3.14, {}, "cannot be exported"),
 ], ids=["unknown name", "unknown file", "amplitude without a quasi-linear mount", "quasi-linear without amplitude",
-        "tabulated", "discrete time", "not a model"])
+        "tabulated", "discrete time without a sample period", "not a model"])
 def test_bad_models_are_refused_with_a_clear_message(tmp_path, model, kw, text):
     with pytest.raises(ParameterError, match=text):
         export_fmu(model, tmp_path / "m.fmu", **kw)

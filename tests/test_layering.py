@@ -111,7 +111,7 @@ WITHIN_LAYER = {
         ("activemount.io.specs", "activemount.io.control", "activemount.io.design"),
         # the model argument of both exports, then the exports
         ("activemount.io.exports",),
-        ("activemount.io.fmu", "activemount.io.matlab"),
+        ("activemount.io.fmu", "activemount.io.matlab", "activemount.io.c_source"),
         ("activemount.io",),
     ],
     "activemount.active": [

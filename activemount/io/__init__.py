@@ -18,7 +18,8 @@ turns files into their objects and back:
 * :mod:`~activemount.io.shipped`: the systems, designs, data and notebooks that ship with the package,
   and the user's editable copy of them (:func:`~activemount.io.shipped.copy_examples`);
 * :mod:`~activemount.io.fmu`: FMI 2.0 FMUs of mount blocks, the nonlinear mount, plants and closed loops;
-* :mod:`~activemount.io.matlab`: A, B, C, D and signal names in a MATLAB ``.mat`` file;
+* :mod:`~activemount.io.matlab`: A, B, C, D, the sample time and signal names in a MATLAB ``.mat`` file;
+* :mod:`~activemount.io.c_source`: a discrete controller's difference equations as C99 source;
 * :mod:`~activemount.io.exports`: the model argument of both exports resolved, the signals' units.
 """
 
@@ -40,5 +41,6 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".fmu": [],
     ".fmu.export": ["export_fmu", "FmuExport"],
     ".matlab": ["export_mat"],
+    ".c_source": ["export_c", "CExport"],
     ".exports": ["exportable", "design_closed_loop"],
 })

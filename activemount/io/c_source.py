@@ -21,7 +21,7 @@ the caller's ``k_state``, has no globals but the const matrices, calls no
 library function (no libm) and is C99 without extensions.  Arithmetic is in
 ``double`` or in ``float`` (``precision``); the matrices are written with 17
 significant digits for double and 9 for float, enough to round-trip the binary
-value of each (IEEE 754: Kahan 1996).
+value of each (IEEE Std 754-2008: IEEE 2008).
 """
 
 from __future__ import annotations
