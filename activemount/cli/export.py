@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 
@@ -200,8 +201,8 @@ def run_controller(args):
         from pathlib import Path
 
         spec = exportable(Kd, name=args.name or Path(args.model).stem)
-        spec = type(spec)(spec.kind, spec.name, f"{text}: {', '.join(Kd.input_labels)} -> "
-                          f"{', '.join(Kd.output_labels)}, sample period {float(Kd.dt):.17g} s", system=Kd)
+        spec = dataclasses.replace(spec, description=f"{text}: {', '.join(Kd.input_labels)} -> "
+                                   f"{', '.join(Kd.output_labels)}, sample period {float(Kd.dt):.17g} s")
         if fmt == "fmu":
             from ..io.fmu.export import export_fmu
 

@@ -26,6 +26,7 @@ value of each (IEEE Std 754-2008: IEEE 2008).
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import textwrap
 from dataclasses import dataclass, field
@@ -331,7 +332,7 @@ def export_c(controller, path, *, precision="double", name=None, description=Non
     check_output_file(header, "export_c: header")
     spec = exportable(controller, name=name)
     if description is not None:
-        spec = type(spec)(spec.kind, spec.name, " ".join(str(description).split()), system=controller)
+        spec = dataclasses.replace(spec, description=" ".join(str(description).split()))
     prefix = _c_name(name if name is not None else (spec.name if spec.name != "controller" else source.stem),
                      "export_c")
     version = package_version()
