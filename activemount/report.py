@@ -413,8 +413,49 @@ def build_sections(res, files):
     _decoupling(S, res, files)
     _passive(S, res, files)
     _active(S, res, files)
+    _robustness(S, res)
     _orders(S, res, files)
     return S
+
+
+def _db_or_unstable(x, fmt="+.2f"):
+    return "unstable" if x is None else f"{x:{fmt}} dB"
+
+
+def _robustness(S, res):
+    """Robust performance: per design, worst and percentile figures over its uncertainty set, and the guarantee."""
+    r = res.get("robustness")
+    if not r or not r["designs"]:
+        return
+    S.append(("h2", "Robust performance"))
+    S.append(("p", f"Each controller is kept fixed while the plant varies over an uncertainty set (actuator gain, "
+                   f"phase and extra delay, rubber rates with temperature, inertia-track resistance): {r['samples']} "
+                   f"seeded Monte Carlo samples per design (seed {r['seed']}), each judged like the nominal loop "
+                   "(band reduction against the same perturbed passive system, worst amplification). Few samples: "
+                   "the 95 % intervals show how little they pin down; an unstable sample counts as the worst value. "
+                   "'Guaranteed' says whether the disk margin of the nominal loop covers the whole actuator "
+                   "gain/phase box (Seiler, Packard and Gahinet 2020); the mount parameters are sampled only."))
+    head = ["design", "set", "nominal (dB)", "worst reduction", "5 % reduction [95 % interval]", "worst amplification",
+            "95 % amplification", "unstable [95 % interval]", "guaranteed (share of the box)", "worst sample"]
+    rows = []
+    for d in r["designs"]:
+        u = d["uncertainty"]
+        fu = d["fraction_unstable_interval"]
+        iv = d["p5_reduction_interval_db"]
+        w = d["worst_sample"]
+        g = d["guaranteed"]
+        rows.append([
+            d["name"], f"{d['set_source']}: gain x{u['actuator_gain'][0]:g}-{u['actuator_gain'][1]:g}, "
+                       f"+-{max(abs(p) for p in u['actuator_phase_deg']):g} deg, {u['delay_samples']} sample(s), "
+                       f"rubber x{u['rubber_rate'][0]:g}-{u['rubber_rate'][1]:g}",
+            _f(d["nominal_reduction_db"], ".2f"), _db_or_unstable(d["worst_reduction_db"]),
+            f"{_db_or_unstable(d['p5_reduction_db'])} [{_db_or_unstable(iv[0])}, {_db_or_unstable(iv[1])}]",
+            _db_or_unstable(d["worst_amplification_db"]), _db_or_unstable(d["p95_amplification_db"]),
+            f"{100 * d['fraction_unstable']:.3g} % [{100 * fu[0]:.3g}-{100 * fu[1]:.3g} %]",
+            "-" if g is None else f"{'yes' if g else 'NO'} ({100 * d['guaranteed_fraction']:.3g} %)",
+            f"gain x{w['actuator_gain']:.3g}, {w['actuator_phase_deg']:+.3g} deg, delay {w['delay_samples']}, "
+            f"rubber x{w['rubber_rate']:.3g}, fluid x{w['fluid_resistance']:.3g}"])
+    S.append(("table", (head, rows)))
 
 
 def _md(sections):

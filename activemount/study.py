@@ -64,7 +64,7 @@ __all__ = ["run_study", "StudyResult", "StudySettings", "Progress", "StudyOutput
 #: JSON schema of ``results.json``.
 SCHEMA_PATH = Path(__file__).resolve().parent / "data" / "study_results.schema.json"
 #: Version of the ``results.json`` layout (the schema's ``schema_version``).
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 5
 #: Band (Hz) of the active-control comparison when none is given and the designs do not share one.
 DEFAULT_BAND_HZ = (5.0, 50.0)
 #: Engine speeds of the engine-order section: lowest and highest (rpm) and the number of speeds.
@@ -676,6 +676,8 @@ def _compute(plan, prog):
     else:
         res["active_control"] = None
 
+    res["robustness"] = _robustness_section(plan, kept, labels) if active is not None else None
+
     prog.step("engine orders")
     lo, hi, n = st.rpm
     orders = compare_engine_orders(s, inline_four(), np.linspace(lo, hi, int(n)), kept, objective=plan.objective,
@@ -684,6 +686,30 @@ def _compute(plan, prog):
     objects = dict(real=real, cplx=cplx, dec=dec, f=f, H_direct=H_direct, H_ss=H_ss, designs=designs,
                    active=active, orders=orders)
     return res, objects
+
+
+#: Monte Carlo samples per design of the study's robustness table: the study runs in CI, so few (about
+#: 0.07 s each); the intervals in the table say how little that pins down (``activemount design`` with the
+#: design file's [uncertainty] table, or ``robust_performance(samples=...)``, for more).
+STUDY_ROBUSTNESS_SAMPLES = 8
+#: Seed of the study's robustness samples.
+STUDY_ROBUSTNESS_SEED = 0
+
+
+def _robustness_section(plan, kept, labels):
+    """Per distinct controller: worst and percentile reduction and amplification over its uncertainty set, the
+    fraction unstable and the disk-margin check (``docs/theory.md#robust-performance``)."""
+    from .active.robustness import DEFAULT_UNCERTAINTY, robust_performance
+
+    sets = {d.name: d.uncertainty["set"] for d in plan.designs.designs if d.uncertainty is not None}
+    rows = []
+    for d, label in zip(kept, labels):
+        uset = sets.get(label, DEFAULT_UNCERTAINTY)
+        rp = robust_performance(d, uset, samples=STUDY_ROBUSTNESS_SAMPLES, seed=STUDY_ROBUSTNESS_SEED,
+                                system=plan.system)
+        rows.append(dict(rp.table(), uncertainty=uset.to_dict(), set_source="design file" if label in sets else
+                         "default", worst_sample=rp.worst_parameters(), notes=rp.notes))
+    return json_safe(dict(samples=STUDY_ROBUSTNESS_SAMPLES, seed=STUDY_ROBUSTNESS_SEED, designs=rows))
 
 
 def _figures(plan, o):

@@ -127,7 +127,7 @@ WITHIN_LAYER = {
         ("activemount.active.feedforward.orders",),
         ("activemount.active.feedforward",),
         # feedback designs, feedforward and the bound side by side
-        ("activemount.active.comparison",),
+        ("activemount.active.comparison", "activemount.active.robustness"),
         ("activemount.active",),
     ],
     "activemount.synthesis": [

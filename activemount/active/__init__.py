@@ -16,7 +16,10 @@ below :mod:`activemount.io` and the application).  Modules, bottom up:
 * :mod:`~activemount.active.feedforward`: engine-order feedforward (FxLMS in the
   time domain, its harmonic steady state, sweeps over speed);
 * :mod:`~activemount.active.comparison`: feedback designs, feedforward and the
-  bound side by side, as the study reports them.
+  bound side by side, as the study reports them;
+* :mod:`~activemount.active.robustness`: a feedback design over a stated
+  uncertainty set (actuator gain, phase and delay, rubber rates, fluid
+  resistance), sampled and, through the disk margin, guaranteed.
 
 Names are loaded on first use (PEP 562), so ``import activemount.active`` is light.
 
@@ -44,6 +47,8 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".feedforward": [],
     ".comparison": ["ComparisonLine", "ActiveControlComparison", "EngineOrderComparison", "compare_active_control",
                     "compare_engine_orders"],
+    ".robustness": ["UncertaintySet", "DEFAULT_UNCERTAINTY", "RobustPerformance", "robust_performance",
+                    "perturbed_system", "disk_check", "clopper_pearson", "quantile_interval"],
 }, deprecated=moved_names(__name__))
 
 __all__ = list(_lazy_all)

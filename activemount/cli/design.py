@@ -27,7 +27,27 @@ def add_parser(sub):
     p.add_argument("--plant-factory", action="append", default=[], metavar="NAME=module:function",
                    help="make a Python function available to design files as factory = NAME (repeatable); "
                    "design files themselves can never import code")
+    p.add_argument("--robustness", choices=("auto", "on", "off"), default="auto",
+                   help="robust performance over the design file's [uncertainty] set (auto: when the file has "
+                   "one; on: the default set without one; off: never): worst case, percentiles, fraction "
+                   "unstable and the disk-margin check")
+    p.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples of the robust performance "
+                   "(default: the file's [uncertainty] samples, else 200)")
     p.set_defaults(func=run)
+
+
+def _robustness(args, res):
+    """The robust performance the options ask for (``None`` when they ask for none)."""
+    from ..errors import ParameterError
+    from ..io.design import load_design, robustness_of
+
+    if args.samples is not None and args.samples < 1:
+        raise ParameterError(f"--samples {args.samples}: must be a whole number >= 1")
+    design = load_design(args.file)
+    if args.robustness == "off" or (args.robustness == "auto" and design.uncertainty is None
+                                    and args.samples is None):
+        return None
+    return robustness_of(design, res, samples=args.samples)
 
 
 def run(args):
@@ -38,8 +58,9 @@ def run(args):
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", NormMismatchWarning)
-        res = run_design(args.file)
+        res = run_design(args.file, robustness=False)
         ev = res.evaluate()
+        res.robustness = _robustness(args, res)
     notes = [str(w.message) for w in caught if issubclass(w.category, NormMismatchWarning)]
     if args.png:
         from ..plotting import save_figure

@@ -30,7 +30,7 @@ __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".requirements": ["load_requirements", "Requirements"],
     ".elements": ["load_element", "element_from_spec", "register_model", "MODELS", "read_rate_table"],
     ".design": ["Design", "load_design", "run_design", "weight_from_spec", "register_plant_source",
-                "register_plant_factory", "plant_factories"],
+                "register_plant_factory", "plant_factories", "uncertainty_from_spec", "robustness_of"],
     ".specs": ["load_sweep_spec", "load_optimization_spec", "SweepSpec", "OptimizationSpec"],
     ".control": ["load_control_spec", "ControlSpec"],
     ".stiffness": ["read_stiffness_data", "write_stiffness_data"],

@@ -38,6 +38,17 @@ Schema (paths relative to the design file)::
     solver = "CLARABEL"                         # cvxpy solver of the LMI route
     scaling = "auto"                            # "auto" | "none"
 
+    [uncertainty]                               # optional: robust performance over a stated set
+    actuator_gain = [0.75, 1.33]                # factor on the actuator (activemount.active.UncertaintySet)
+    actuator_phase_deg = [-20.0, 20.0]          # phase error, deg
+    rubber_rate = [0.8, 1.5]                    # factor on every rubber stiffness and damping
+    fluid_resistance = [0.7, 1.5]               # factor on every inertia-track resistance
+    delay_samples = 1                           # extra delay: 0..n samples
+    sample_rate_hz = 2000.0                     # of the implementation
+    samples = 200                               # Monte Carlo samples
+    seed = 0                                    # their random-number seed
+    target_db = 4.0                             # reduction whose miss probability is reported
+
 A weight is a number or a table ``{gain, zeros_hz, poles_hz, zero_pairs,
 pole_pairs}`` meaning ``W(s) = gain * prod(1 + s/wz) prod(s^2/wn^2 + 2 zeta
 s/wn + 1) / (same over the poles)`` with ``w = 2 pi f``; pairs are
@@ -72,7 +83,9 @@ __all__ = [
     "plant_factories",
     "register_plant_factory",
     "register_plant_source",
+    "robustness_of",
     "run_design",
+    "uncertainty_from_spec",
     "weight_from_spec",
 ]
 
@@ -82,7 +95,7 @@ NORMS = ("hinf", "h2", "lqg")
 #: Former keys of a design file, still read with a DeprecationWarning naming the file: old -> new.
 _RENAMED_KEYS = {"objective": "norm"}
 _TOP_KEYS = {"name", "norm", "method", "band_hz", "timeout_s", "plant", "system", "factory",
-             "plant_options", "signals", "weights", "noise", "options"}
+             "plant_options", "signals", "weights", "noise", "options", "uncertainty"}
 _OPTION_KEYS = {"routine", "solver", "scaling", "rel_tol", "backoff"}
 _WEIGHT_KEYS = {"gain", "zeros_hz", "poles_hz", "zero_pairs", "pole_pairs"}
 #: Highest corner frequency of a weight (Hz): the plausible frequency range's top (overflow beyond it).
@@ -392,6 +405,9 @@ class Design:
     """Measurement name -> sensor-noise weight, in the measurement's unit."""
     options: dict = field(default_factory=dict)
     """Solver options (table ``[options]``: ``routine``, ``solver``, ``scaling``, ``rel_tol``, ``backoff``)."""
+    uncertainty: dict | None = None
+    """Table ``[uncertainty]``, validated (:func:`uncertainty_from_spec`): ``set`` (an
+    :class:`~activemount.active.UncertaintySet`), ``samples``, ``seed``, ``target_db``; ``None`` without it."""
     _system: object = field(default=None, repr=False, compare=False)
     """The loaded system of a ``plant = "system"`` design (cached by :meth:`system`)."""
 
@@ -606,22 +622,138 @@ def load_design(path):
         raise SystemFileError(f"{where}: [options] has unknown key(s) {bad}; allowed {sorted(_OPTION_KEYS)}")
     return Design(path=path, name=name, norm=norm, method=method, band_hz=(float(band[0]), float(band[1])),
                   timeout_s=float(timeout), plant_source=source, system_path=system_path, plant_options=popts,
-                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts))
+                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts),
+                  uncertainty=_uncertainty_table(spec, where))
 
 
-def run_design(path):
+#: Keys of a design file's ``[uncertainty]`` table: the set's fields, then how it is sampled.
+UNCERTAINTY_KEYS = ("actuator_gain", "actuator_phase_deg", "rubber_rate", "fluid_resistance", "delay_samples",
+                    "sample_rate_hz", "samples", "seed", "target_db")
+#: Most Monte Carlo samples a design file may ask for (each rebuilds and judges a plant).
+MAX_UNCERTAINTY_SAMPLES = 100_000
+
+
+def uncertainty_from_spec(spec, where="[uncertainty]"):
+    """The uncertainty set and its sampling from a design file's ``[uncertainty]`` table, validated.
+
+    Parameters
+    ----------
+    spec : dict
+        The table: ranges ``actuator_gain``, ``actuator_phase_deg`` (deg), ``rubber_rate``,
+        ``fluid_resistance`` as ``[low, high]``; ``delay_samples`` and ``samples`` whole numbers,
+        ``sample_rate_hz`` (Hz), ``seed``, ``target_db`` (dB).  Missing keys take the defaults of
+        :data:`activemount.active.robustness.DEFAULT_UNCERTAINTY` (200 samples, seed 0, target 4 dB).
+    where : str
+        Prefix of the messages (file and table).
+
+    Returns
+    -------
+    dict
+        ``set`` (:class:`~activemount.active.UncertaintySet`), ``samples``, ``seed``, ``target_db``.
+
+    Raises
+    ------
+    SystemFileError
+        Naming the file, the key, the value and the rule.
+    """
+    from ..active.robustness import DEFAULT_SAMPLES, UncertaintySet
+
+    if not isinstance(spec, dict):
+        raise SystemFileError(f"{where}: must be a table, got {spec!r:.60}")
+    unknown = sorted(set(spec) - set(UNCERTAINTY_KEYS))
+    if unknown:
+        raise SystemFileError(f"{where}: unknown key(s) {unknown}; allowed {list(UNCERTAINTY_KEYS)}")
+    for key in ("actuator_gain", "actuator_phase_deg", "rubber_rate", "fluid_resistance"):
+        v = spec.get(key)
+        if v is not None and not (isinstance(v, list) and len(v) == 2 and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
+            raise SystemFileError(f"{where}: key '{key}' = {v!r:.60} violates the rule: must be [low, high] "
+                                  "(two numbers)")
+    for key, lower in (("delay_samples", 0), ("samples", 1), ("seed", 0)):
+        v = spec.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < lower):
+            raise SystemFileError(f"{where}: key '{key}' = {v!r:.60} violates the rule: must be a whole number "
+                                  f">= {lower}")
+    n = spec.get("samples", DEFAULT_SAMPLES)
+    if n > MAX_UNCERTAINTY_SAMPLES:
+        raise SystemFileError(f"{where}: key 'samples' = {n} violates the rule: at most "
+                              f"{MAX_UNCERTAINTY_SAMPLES} (each sample rebuilds and judges a plant)")
+    target = spec.get("target_db", 4.0)
+    if isinstance(target, bool) or not isinstance(target, (int, float)) or not np.isfinite(target):
+        raise SystemFileError(f"{where}: key 'target_db' = {target!r:.60} violates the rule: must be a finite "
+                              "number of dB")
+    rate = spec.get("sample_rate_hz")
+    if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float))):
+        raise SystemFileError(f"{where}: key 'sample_rate_hz' = {rate!r:.60} violates the rule: must be a "
+                              "positive number of Hz")
+    fields = {k: (tuple(spec[k]) if isinstance(spec[k], list) else spec[k]) for k in UNCERTAINTY_KEYS[:6]
+              if k in spec}
+    try:
+        uset = UncertaintySet(**fields)
+    except ParameterError as exc:
+        raise SystemFileError(f"{where}: {str(exc).replace('UncertaintySet: parameter', 'key')}") from None
+    return dict(set=uset, samples=int(n), seed=int(spec.get("seed", 0)), target_db=float(target))
+
+
+def _uncertainty_table(spec, where):
+    """The validated ``[uncertainty]`` table of a design file, or ``None`` without one."""
+    if "uncertainty" not in spec:
+        return None
+    return uncertainty_from_spec(spec["uncertainty"], f"{where}: [uncertainty]")
+
+
+def robustness_of(design, result, *, samples=None, seed=None):
+    """A design's robust performance over its ``[uncertainty]`` set (the default set without one).
+
+    Parameters
+    ----------
+    design : Design
+        The design file (its system, plant options and table).
+    result : DesignResult
+        Its synthesised controller.
+    samples, seed : int, optional
+        Override the table's sample count and seed.
+
+    Returns
+    -------
+    RobustPerformance
+        Or ``None`` for a design without a system to perturb (a factory plant).
+    """
+    from ..active.robustness import DEFAULT_SAMPLES, DEFAULT_UNCERTAINTY, robust_performance
+
+    system = design.system()
+    if system is None or not system.active_inputs:
+        return None
+    tab = design.uncertainty or dict(set=DEFAULT_UNCERTAINTY, samples=DEFAULT_SAMPLES, seed=0, target_db=4.0)
+    try:
+        return robust_performance(result, tab["set"], samples=tab["samples"] if samples is None else samples,
+                                  seed=tab["seed"] if seed is None else seed, system=system,
+                                  plant_options=design.plant_options, target_db=tab["target_db"],
+                                  timeout_s=max(design.timeout_s, 0.5 * tab['samples']))
+    except ParameterError as exc:
+        raise SystemFileError(f"{design.path}: [uncertainty]: {exc}") from None
+
+
+def run_design(path, *, robustness=None):
     """Load a design file and synthesize its controller.
 
     Parameters
     ----------
     path : str or Path
         The design file (TOML, see the module docstring).
+    robustness : bool, optional
+        Evaluate the robust performance (``DesignResult.robustness``): ``None`` (default) when the file has an
+        ``[uncertainty]`` table, ``True`` always (the default set without a table), ``False`` never.
 
     Returns
     -------
     DesignResult
     """
-    return load_design(path).run()
+    design = load_design(path)
+    res = design.run()
+    if robustness or (robustness is None and design.uncertainty is not None):
+        res.robustness = robustness_of(design, res)
+    return res
 
 
 #: Deprecated names (activemount.deprecation.RENAMED_NAMES) resolve with a warning.

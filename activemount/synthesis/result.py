@@ -244,6 +244,11 @@ class DesignResult(Result):
     limits and the least-squares bound), attached by ``run_design`` for a system file's plant; ``None``
     otherwise (then :meth:`evaluate` judges no limit)."""
 
+    robustness: object = None
+    """Robust performance over a stated uncertainty set (:class:`~activemount.active.RobustPerformance`:
+    worst case and percentiles of the reduction and amplification, the fraction unstable, the disk-margin
+    check), filled by ``run_design`` for a design file with an ``[uncertainty]`` table; ``None`` otherwise."""
+
     plant = deprecated_alias("plant", "generalized_plant", "DesignResult")
     # deprecated alias of norm
     objective = deprecated_alias("objective", "norm", "DesignResult")
@@ -330,6 +335,8 @@ class DesignResult(Result):
             solve_time_s=self.solve_time_s, band_hz=None if self.band_hz is None else list(self.band_hz),
             info={k: v for k, v in self.info.items() if isinstance(v, (str, int, float, np.floating, bool))},
         )
+        if self.robustness is not None:
+            d["robustness"] = self.robustness.to_dict()
         if evaluation:
             d["evaluation"] = self.evaluate().to_dict()
         return RenamedKeyDict(json_safe(d), {"objective": "norm"}, "DesignResult.to_dict")
@@ -359,6 +366,8 @@ class DesignResult(Result):
         ]
         for k, v in self.margins.items():
             lines.append(f"  {k:18s} {v:.4g}" if isinstance(v, (int, float, np.floating)) else f"  {k:18s} {v}")
+        if self.robustness is not None:
+            lines.append(self.robustness.summary())
         return "\n".join(lines)
 
 
