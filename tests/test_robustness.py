@@ -79,8 +79,11 @@ def test_nominal_sample_reproduces_the_evaluation(designs, name):
     ev = r.evaluate()
     rp = _at_gain(r, 1.0)
     assert rp.reduction_db[0] == pytest.approx(ev.band_reduction_db[tuple(r.band_hz)], abs=1e-9)
+    # the same nominal loop, round-off only
     assert rp.nominal["reduction_db"] == pytest.approx(ev.band_reduction_db[tuple(r.band_hz)], abs=1e-9)
+    # the same refined peak of the same grid, round-off only
     assert rp.amplification_db[0] == pytest.approx(ev.worst_amplification_db, abs=1e-9)
+    # the same stroke response on the same grid, round-off only
     assert rp.peak_stroke_m[0] == pytest.approx(ev.peak_stroke_m["engine_u"], rel=1e-9)
 
 
@@ -110,6 +113,7 @@ def test_disk_margin_matches_python_control(designs):
         got = disk_check(r, u)
     finally:
         rob.SKEWS = skews
+    # two grids (2000 points here, 2000 log points there) resolve the peak of |S| to about 0.1 %
     assert got["alpha"] == pytest.approx(r.margins["disk_margin"], rel=5e-3)
 
 

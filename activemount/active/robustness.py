@@ -560,10 +560,9 @@ def disk_check(result, uncertainty, *, f_hz=None):
         A, B, C = A * (1 / d)[:, None] * d[None, :], B / d[:, None], C * d[None, :]
     rows = loop.outs + loop.monitors
     sensors = [s for s in loop.k_in if s in labels_out]
-    parts = ((A, B[:, [labels_in.index(s) for s in loop.ins + loop.u]],
-              C[[labels_out.index(s) for s in rows + sensors]],
-              D[np.ix_([labels_out.index(s) for s in rows + sensors], [labels_in.index(s) for s in loop.ins + loop.u])]),
-             sensors)
+    io = [labels_out.index(s) for s in rows + sensors]
+    iu = [labels_in.index(s) for s in loop.ins + loop.u]
+    parts = ((A, B[:, iu], C[io], D[np.ix_(io, iu)]), sensors)
     if f_hz is None:
         f_hz = _loop_grid([np.linalg.eigvals(A) if A.size else np.zeros(0),
                            loop.controller_poles], points=2000)
@@ -783,13 +782,14 @@ class RobustPerformance(Result):
                          f"limit exceeded in {100 * t['fraction_stroke_exceeded']:.3g} % of the samples")
         wp = self.worst_parameters()
         lines.append(f"  worst sample: gain x{wp['actuator_gain']:.3g}, phase {wp['actuator_phase_deg']:+.3g} deg, "
-                     f"delay {wp['delay_samples']}, rubber x{wp['rubber_rate']:.3g}, fluid x{wp['fluid_resistance']:.3g}"
-                     f" -> {db(self.reduction_db[self.worst_index])}")
+                     f"delay {wp['delay_samples']}, rubber x{wp['rubber_rate']:.3g}, "
+                     f"fluid x{wp['fluid_resistance']:.3g} -> {db(self.reduction_db[self.worst_index])}")
         g = self.guaranteed
         if g:
             lines.append(f"  guaranteed (disk margin {g['alpha']:.3g}, skew {g['skew']:+.2g}: gain "
-                         f"x{g['disk_gain_range'][0]:.3g}-{g['disk_gain_range'][1]:.3g}, phase +-{g['disk_phase_deg']:.3g}"
-                         f" deg): the gain/phase box is {'INSIDE' if g['box_inside'] else 'NOT inside'} "
+                         f"x{g['disk_gain_range'][0]:.3g}-{g['disk_gain_range'][1]:.3g}, "
+                         f"phase +-{g['disk_phase_deg']:.3g} deg): the gain/phase box is "
+                         f"{'INSIDE' if g['box_inside'] else 'NOT inside'} "
                          f"({100 * g['box_fraction']:.3g} % of it), with the delay "
                          f"{'inside' if g['with_delay_inside'] else 'NOT inside'}; mount parameters: sampled only")
         lines += [f"  note: {n}" for n in self.notes]

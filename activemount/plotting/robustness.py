@@ -29,6 +29,8 @@ def plot_robust_performance(rp, ax=None, title=None):
     -------
     matplotlib.figure.Figure
     """
+    from matplotlib.ticker import ScalarFormatter
+
     fig, axes = figure_axes(ax, 1, 2, figsize=(10.0, 4.0))
     g = np.asarray(rp.parameters["actuator_gain"], float)
     rr = np.asarray(rp.parameters["rubber_rate"], float)
@@ -49,6 +51,8 @@ def plot_robust_performance(rp, ax=None, title=None):
         else:
             a.axhline(0.0, ls=":", color="0.4", lw=1)
         a.set_xscale("log")
+        a.xaxis.set_major_formatter(ScalarFormatter())
+        a.xaxis.set_minor_formatter(ScalarFormatter())
         a.set_xlabel("actuator gain factor")
         a.set_ylabel(label)
         a.grid(True, alpha=0.3)
