@@ -249,6 +249,11 @@ class DesignResult(Result):
     (:class:`~activemount.synthesis.implementation.ImplementationResult`), attached for a design file with an
     ``[implementation]`` table; ``None`` otherwise."""
 
+    robustness: object = None
+    """Robust performance over a stated uncertainty set (:class:`~activemount.active.RobustPerformance`:
+    worst case and percentiles of the reduction and amplification, the fraction unstable, the disk-margin
+    check), filled by ``run_design`` for a design file with an ``[uncertainty]`` table; ``None`` otherwise."""
+
     plant = deprecated_alias("plant", "generalized_plant", "DesignResult")
     # deprecated alias of norm
     objective = deprecated_alias("objective", "norm", "DesignResult")
@@ -347,6 +352,8 @@ class DesignResult(Result):
         )
         if self.implementation_result is not None:
             d["implementation"] = self.implementation_result.to_dict()
+        if self.robustness is not None:
+            d["robustness"] = self.robustness.to_dict()
         if evaluation:
             d["evaluation"] = self.evaluate().to_dict()
         return RenamedKeyDict(json_safe(d), {"objective": "norm"}, "DesignResult.to_dict")
@@ -378,6 +385,8 @@ class DesignResult(Result):
             lines.append(f"  {k:18s} {v:.4g}" if isinstance(v, (int, float, np.floating)) else f"  {k:18s} {v}")
         if self.implementation_result is not None:
             lines.append(self.implementation_result.summary())
+        if self.robustness is not None:
+            lines.append(self.robustness.summary())
         return "\n".join(lines)
 
 
