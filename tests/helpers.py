@@ -276,3 +276,12 @@ def softened_transverse():
     front = dataclasses.replace(rate(front, 2, 22451.5), orientation_deg=[40.5653, 0.0, 0.0])
     rear = dataclasses.replace(rate(rear, 1, 20e3), orientation_deg=[45.0, 0.0, 0.0])
     return s.replace(mounts=(engine, transmission, front, rear))
+
+
+def first_order_high_pass(f_c_hz):
+    """A piezoelectric load cell: the first-order high-pass ``s / (s + 2 pi f_c)`` from the true to the measured
+    force, as a ``control.StateSpace`` with input and output ``signal``."""
+    import control
+
+    a = 2 * np.pi * float(f_c_hz)
+    return control.ss([[-a]], [[1.0]], [[-a]], [[1.0]], inputs=["signal"], outputs=["signal"])

@@ -121,7 +121,7 @@ WITHIN_LAYER = {
         ("activemount.active.sinusoidal",),
         ("activemount.active.optimum", "activemount.active.sdof"),
         # the device behind a design; what the feedforward algorithms share
-        ("activemount.active.device", "activemount.active.feedforward.common"),
+        ("activemount.active.device", "activemount.active.feedforward.common", "activemount.active.transients"),
         ("activemount.active.feedforward.fxlms",),
         ("activemount.active.feedforward.harmonic",),
         ("activemount.active.feedforward.orders",),

@@ -15,6 +15,9 @@ below :mod:`activemount.io` and the application).  Modules, bottom up:
 * :mod:`~activemount.active.engine`: engines, their order torques and speed profiles;
 * :mod:`~activemount.active.feedforward`: engine-order feedforward (FxLMS in the
   time domain, its harmonic steady state, sweeps over speed);
+* :mod:`~activemount.active.transients`: the combined time-domain check of a
+  feedback loop in the car (static weight, torque step, road bump, engine
+  order), the command clipped at the actuator's limits, with anti-windup;
 * :mod:`~activemount.active.comparison`: feedback designs, feedforward and the
   bound side by side, as the study reports them.
 
@@ -42,6 +45,8 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".engine": ["OrderTorque", "Engine", "SpeedProfile", "order_frequency_hz", "demodulate", "order_track",
                 "slider_crank_order_torques", "inline_four", "with_orders"],
     ".feedforward": [],
+    ".transients": ["LoadScenario", "CommandLimit", "LoadResponse", "command_limits", "anti_windup_gain",
+                    "discrete_controller", "simulate_loads", "load_check"],
     ".comparison": ["ComparisonLine", "ActiveControlComparison", "EngineOrderComparison", "compare_active_control",
                     "compare_engine_orders"],
 }, deprecated=moved_names(__name__))
