@@ -60,7 +60,8 @@ def test_dc_passing_cell_commands_the_static_weight(designs, system, norm):
     # element rates and the static deflection (activemount.assessment), not the plant.
     d = designs[norm]
     sc = tr.LoadScenario(t_end_s=14.0).only("static")
-    res = tr.simulate_loads(system, d, sc, clip=False, sample_rate_hz=500.0)
+    # the continuous controller, sampled here at 500 Hz (a design's own implementation has its own rate)
+    res = tr.simulate_loads(system, d.controller, sc, clip=False, sample_rate_hz=500.0)
     F = next(m["force_n"][2] for m in static_deflection(system, sc.static_torque_nm).cases[1]["per_mount"]
              if m["mount"] == "transmission")
     P = system.plant()
@@ -117,7 +118,8 @@ def test_sampled_loop_converges_to_the_continuous_loop(designs, system, high_pas
     ref = control.forced_response(cl, t, u)
     errs = {}
     for fs in (2000.0, 8000.0):
-        res = tr.simulate_loads(system, d, sc, sensors=high_pass, sample_rate_hz=fs, delay_samples=0, clip=False)
+        res = tr.simulate_loads(system, d.controller, sc, sensors=high_pass, sample_rate_hz=fs, delay_samples=0,
+                                clip=False)
         k = np.round(res.time_s * 40000).astype(int)
         errs[fs] = max(float(np.max(np.abs(res._signal(n) - np.asarray(ref.outputs)[i, k])) /
                              np.max(np.abs(np.asarray(ref.outputs)[i])))
