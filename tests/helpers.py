@@ -343,3 +343,10 @@ def discrete_test_inputs(sys, n_samples=400, seed=7):
     step = np.where(t >= 3, 100.0, 0.0) * np.ones((sys.ninputs, 1))
     rand = np.random.default_rng(seed).normal(scale=100.0, size=(sys.ninputs, n_samples))
     return {"step": step, "random": rand}
+def first_order_high_pass(f_c_hz):
+    """A piezoelectric load cell: the first-order high-pass ``s / (s + 2 pi f_c)`` from the true to the measured
+    force, as a ``control.StateSpace`` with input and output ``signal``."""
+    import control
+
+    a = 2 * np.pi * float(f_c_hz)
+    return control.ss([[-a]], [[1.0]], [[-a]], [[1.0]], inputs=["signal"], outputs=["signal"])
