@@ -50,6 +50,7 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".active.engine": ["Engine", "SpeedProfile", "inline_four"],
     ".active.feedforward": ["simulate_fxlms", "harmonic_fxlms", "order_sweep", "run_engine_orders"],
     ".active.sdof": ["ActiveSDOF"],
+    ".active.sensors": ["LoadCell", "TorqueReference"],
     ".sweep.optimize": ["optimize_layout"],
     ".io.files": ["read_toml"],
     ".io.system": ["load_system", "system_from_dict"],

@@ -19,6 +19,7 @@ __all__ = [
     "NotRealizableError",
     "SynthesisError",
     "PreconditionError",
+    "RequirementError",
     "SolverError",
     "SolverTimeoutError",
     "NoRealModesError",
@@ -99,6 +100,13 @@ class SynthesisError(ActiveMountError, ValueError):
 
 class PreconditionError(SynthesisError):
     """A synthesis precondition (rank, stabilisability, ...) is violated."""
+
+
+class RequirementError(SynthesisError):
+    """A design does not reach a margin it requires (its ``[requirements]``).
+
+    The message names the requirement, the value reached, the value required and the shortfall.
+    """
 
 
 class SolverError(ActiveMountError, RuntimeError):

@@ -116,7 +116,7 @@ WITHIN_LAYER = {
     ],
     "activemount.active": [
         # the limits of a device and the engine that excites it
-        ("activemount.active.limits", "activemount.active.engine"),
+        ("activemount.active.limits", "activemount.active.engine", "activemount.active.sensors"),
         # a sinusoidal input, its optimum and the single-DOF mount built on both
         ("activemount.active.sinusoidal",),
         ("activemount.active.optimum", "activemount.active.sdof"),
@@ -135,7 +135,7 @@ WITHIN_LAYER = {
          "activemount.synthesis.riccati", "activemount.synthesis.loop"),
         ("activemount.synthesis.plant", "activemount.synthesis.lmi"),
         # the closed-loop figures, then the result that reports them
-        ("activemount.synthesis.evaluation",),
+        ("activemount.synthesis.evaluation", "activemount.synthesis.margins"),
         ("activemount.synthesis.result",),
         ("activemount.synthesis.synthesize",),
         ("activemount.synthesis.linear_quadratic",),

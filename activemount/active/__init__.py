@@ -12,6 +12,8 @@ below :mod:`activemount.io` and the application).  Modules, bottom up:
 * :mod:`~activemount.active.sdof`: the single-DOF active mount;
 * :mod:`~activemount.active.device`: a system's device limits for the
   closed-loop evaluation of :mod:`activemount.synthesis`;
+* :mod:`~activemount.active.sensors`: load cells and a reference with its mean
+  removed (whether they pass DC), and what static and slow signals make the actuator do;
 * :mod:`~activemount.active.engine`: engines, their order torques and speed profiles;
 * :mod:`~activemount.active.feedforward`: engine-order feedforward (FxLMS in the
   time domain, its harmonic steady state, sweeps over speed);
@@ -39,6 +41,7 @@ __getattr__, __dir__, _lazy_all = lazy_exports(__name__, {
     ".optimum": ["least_squares_bound", "optimal_sinusoidal_input", "project_onto_discs"],
     ".sdof": ["ActiveSDOF"],
     ".device": ["SystemDevice"],
+    ".sensors": ["LoadCell", "TorqueReference", "static_figures"],
     ".engine": ["OrderTorque", "Engine", "SpeedProfile", "order_frequency_hz", "demodulate", "order_track",
                 "slider_crank_order_torques", "inline_four", "with_orders"],
     ".feedforward": [],

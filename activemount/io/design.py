@@ -33,6 +33,15 @@ Schema (paths relative to the design file)::
     [noise]                                     # sensor noise per measurement (its unit)
     front_Fr = 1.0
 
+    [sensors]                                   # optional sensor models of the measurements
+    transmission_Fr = { kind = "piezoelectric", high_pass_hz = 0.5 }   # or "strain_gauge" (passes DC)
+    T = { kind = "reference", high_pass_hz = 0.5 }                     # a reference with its mean removed
+
+    [requirements]                              # optional margins at the plant input (docs/theory.md#margins)
+    modulus_margin_min = 0.5                    # 1 / max |S|; also disk_margin_min, gain_margin_db_min,
+    max_iterations = 6                          #   phase_margin_deg_min; with an input disturbance
+    factor = 2.0                                #   "d:<u>" in w, its weight is raised by factor until met
+
     [options]                                   # optional solver options
     routine = "sb10fd"                          # H-infinity Riccati route: "sb10fd" | "sb10ad"
     solver = "CLARABEL"                         # cvxpy solver of the LMI route
@@ -55,8 +64,8 @@ import control
 import numpy as np
 
 from ..deprecation import deprecated_alias, moved_getattr, renamed_fields, take_renamed
-from ..errors import ActiveMountError, ParameterError, SolverError, SynthesisError, SystemFileError
-from ..synthesis.plant import generalized_plant
+from ..errors import ActiveMountError, ParameterError, RequirementError, SolverError, SynthesisError, SystemFileError
+from ..synthesis.plant import DISTURBANCE_PREFIX, generalized_plant
 from ..synthesis.riccati import DEFAULT_TIMEOUT_S, MAX_TIMEOUT_S, time_budget
 from ..synthesis.weights import high_pass_weight, shaped_weight
 from ._common import take_keys
@@ -82,7 +91,15 @@ NORMS = ("hinf", "h2", "lqg")
 #: Former keys of a design file, still read with a DeprecationWarning naming the file: old -> new.
 _RENAMED_KEYS = {"objective": "norm"}
 _TOP_KEYS = {"name", "norm", "method", "band_hz", "timeout_s", "plant", "system", "factory",
-             "plant_options", "signals", "weights", "noise", "options"}
+             "plant_options", "signals", "weights", "noise", "options", "sensors", "requirements"}
+_SENSOR_KEYS = {"kind", "high_pass_hz", "bandwidth_hz"}
+_SENSOR_KINDS = ("piezoelectric", "strain_gauge", "reference")
+_REQUIREMENT_KEYS = {"modulus_margin_min", "disk_margin_min", "gain_margin_db_min", "phase_margin_deg_min",
+                     "max_iterations", "factor"}
+#: Default number of times the input-disturbance weights are raised to meet the margin requirements.
+MAX_MARGIN_ITERATIONS = 6
+#: Default factor of each raise.
+MARGIN_FACTOR = 2.0
 _OPTION_KEYS = {"routine", "solver", "scaling", "rel_tol", "backoff"}
 _WEIGHT_KEYS = {"gain", "zeros_hz", "poles_hz", "zero_pairs", "pole_pairs"}
 #: Highest corner frequency of a weight (Hz): the plausible frequency range's top (overflow beyond it).
@@ -392,6 +409,14 @@ class Design:
     """Measurement name -> sensor-noise weight, in the measurement's unit."""
     options: dict = field(default_factory=dict)
     """Solver options (table ``[options]``: ``routine``, ``solver``, ``scaling``, ``rel_tol``, ``backoff``)."""
+    sensors: dict = field(default_factory=dict)
+    """Measurement name -> sensor model (:class:`~activemount.active.sensors.LoadCell` or
+    :class:`~activemount.active.sensors.TorqueReference`), table ``[sensors]``."""
+    requirements: object = None
+    """Required margins (:class:`~activemount.synthesis.margins.MarginRequirements`), table ``[requirements]``,
+    or ``None``."""
+    margin_iterations: tuple = (MAX_MARGIN_ITERATIONS, MARGIN_FACTOR)
+    """``(max_iterations, factor)`` of raising the input-disturbance weights until the requirements hold."""
     _system: object = field(default=None, repr=False, compare=False)
     """The loaded system of a ``plant = "system"`` design (cached by :meth:`system`)."""
 
@@ -436,10 +461,15 @@ class Design:
     def generalized_plant(self, plant=None):
         """The :class:`GeneralizedPlant` of this design."""
         plant = self.plant() if plant is None else plant
+        return self._generalized_plant(plant, self.weights)
+
+    def _generalized_plant(self, plant, weights):
+        plant = self.plant() if plant is None else plant
+        sensors = {k: v.statespace(k) for k, v in self.sensors.items()}
         try:
             return generalized_plant(plant, w=self.signals["w"], u=self.signals["u"], z=self.signals["z"],
-                                     y=self.signals["y"], weights=self.weights, noise=self.noise,
-                                     scaling=self.options.get("scaling", "auto"))
+                                     y=self.signals["y"], weights=weights, noise=self.noise,
+                                     scaling=self.options.get("scaling", "auto"), sensors=sensors)
         except ParameterError as exc:
             raise SystemFileError(f"{self.path}: [signals]/[weights]/[noise]: {exc}") from None
 
@@ -472,24 +502,74 @@ class Design:
         from ..synthesis.synthesize import h2, hinf
 
         with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):
-            gp = self.generalized_plant(plant)
+            if plant is None:
+                plant = self.plant()
+                device = self.device()
             common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
             opts = dict(self.options)
             opts.pop("scaling", None)
-            try:
-                if self.norm == "lqg":
-                    res = lqg(gp, **common)
-                elif self.norm == "h2":
-                    opts.pop("routine", None)
-                    opts.pop("rel_tol", None)
-                    res = h2(gp, method=self.method, **common, **opts)
-                else:
-                    res = hinf(gp, method=self.method, **common, **opts)
-            except (SynthesisError, SolverError) as exc:
-                if str(exc).startswith(str(self.path)):
-                    raise
-                raise type(exc)(f"{self.path}: {exc}") from None
-        res.device = self.device() if plant is None else device
+            if self.norm == "h2":
+                opts.pop("routine", None)
+                opts.pop("rel_tol", None)
+
+            def synthesize(weights):
+                gp = self._generalized_plant(plant, weights)
+                try:
+                    if self.norm == "lqg":
+                        return lqg(gp, **common)
+                    if self.norm == "h2":
+                        return h2(gp, method=self.method, **common, **opts)
+                    return hinf(gp, method=self.method, **common, **opts)
+                except (SynthesisError, SolverError) as exc:
+                    if str(exc).startswith(str(self.path)):
+                        raise
+                    raise type(exc)(f"{self.path}: {exc}") from None
+
+            res = self._meet_requirements(synthesize)
+        res.device = device
+        if res.generalized_plant.plant is not None:
+            from ..active.sensors import static_figures
+
+            res.static_figures = static_figures(res)
+        return res
+
+    def _meet_requirements(self, synthesize):
+        """Synthesize; with margin requirements, raise the input-disturbance weights until they hold.
+
+        The weights of the ``"d:<u>"`` inputs of ``w`` are multiplied by ``factor`` up to
+        ``max_iterations`` times (``docs/theory.md#margins``); the iterations are recorded in ``info``.
+        """
+        from ..synthesis.margins import judge_margins, require_margins
+
+        res = synthesize(self.weights)
+        res.requirements = self.requirements
+        if not self.requirements:
+            return res
+        dist = [s for s in self.signals["w"] if s.startswith(DISTURBANCE_PREFIX)]
+        n_max, factor = self.margin_iterations
+        scale, history = 1.0, []
+        for _ in range(n_max if dist else 0):
+            verdicts = judge_margins(res.margins, self.requirements)
+            history.append(f"x{scale:g}: " + ", ".join(f"{v.requirement} {v.value:.3g}" for v in verdicts))
+            if all(v.met for v in verdicts):
+                break
+            scale *= factor
+            weights = dict(self.weights)
+            for s in dist:
+                weights[s] = _scaled_weight(self.weights.get(s, 1.0), scale)
+            res = synthesize(weights)
+            res.requirements = self.requirements
+        res.info["margin_iterations"] = len(history) - 1 if history else 0
+        res.info["margin_weight_scale"] = scale
+        if history:
+            res.info["margin_history"] = "; ".join(history)
+        how = (f" after raising the weight of {', '.join(dist)} {len(history) - 1} times by {factor:g} (to x{scale:g})"
+               if dist else "; the design has no input disturbance 'd:<u>' in [signals] w whose weight the "
+               "synthesis could raise (add one, with a weight in [weights])")
+        try:
+            require_margins(res.margins, self.requirements, where=str(self.path))
+        except RequirementError as exc:
+            raise RequirementError(f"{exc}{how}") from None
         return res
 
 
@@ -604,9 +684,83 @@ def load_design(path):
     if not isinstance(opts, dict) or set(opts) - _OPTION_KEYS:
         bad = sorted(set(opts) - _OPTION_KEYS) if isinstance(opts, dict) else opts
         raise SystemFileError(f"{where}: [options] has unknown key(s) {bad}; allowed {sorted(_OPTION_KEYS)}")
+    sensors = _sensors_from_spec(spec.get("sensors", {}), signals, where)
+    requirements, iterations = _requirements_from_spec(spec.get("requirements"), where)
     return Design(path=path, name=name, norm=norm, method=method, band_hz=(float(band[0]), float(band[1])),
                   timeout_s=float(timeout), plant_source=source, system_path=system_path, plant_options=popts,
-                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts))
+                  factory=factory, signals=signals, weights=weights, noise=noise, options=dict(opts),
+                  sensors=sensors, requirements=requirements, margin_iterations=iterations)
+
+
+def _scaled_weight(weight, scale):
+    """A weight (number or SISO system) times ``scale``."""
+    return weight * scale
+
+
+def _sensors_from_spec(tab, signals, where):
+    """The ``[sensors]`` table: measurement name -> LoadCell or TorqueReference, checked."""
+    from ..active.sensors import LoadCell, TorqueReference
+
+    if not isinstance(tab, dict):
+        raise SystemFileError(f"{where}: key 'sensors' must be a table of measurement = {{kind = ...}}")
+    out = {}
+    for name, spec in tab.items():
+        at = f"{where}: [sensors] key '{name}'"
+        if name not in signals["y"]:
+            raise SystemFileError(f"{at}: not a measurement ([signals] y = {signals['y']!r}); a sensor model "
+                                  "belongs to a measured signal")
+        if not isinstance(spec, dict):
+            raise SystemFileError(f"{at} = {spec!r} must be a table {{kind = \"piezoelectric\", high_pass_hz = 0.5}}")
+        bad = sorted(set(spec) - _SENSOR_KEYS)
+        if bad:
+            raise SystemFileError(f"{at}: unknown key(s) {bad}; allowed {sorted(_SENSOR_KEYS)}")
+        kind = spec.get("kind")
+        if kind not in _SENSOR_KINDS:
+            raise SystemFileError(f"{at}: key 'kind' = {kind!r} must be one of {list(_SENSOR_KINDS)}")
+        reference = name in signals["w"]
+        if reference != (kind == "reference"):
+            what = "an exogenous input (a measured reference)" if reference else "a plant output (a force)"
+            fix = "kind = 'reference'" if reference else f"a load cell kind {list(_SENSOR_KINDS[:2])}"
+            raise SystemFileError(f"{at}: kind {kind!r} does not fit '{name}', {what}: use {fix}")
+        for key in ("high_pass_hz", "bandwidth_hz"):
+            if key in spec:
+                _number(spec, key, at, "must be a positive frequency in Hz", lambda v: 0 < v <= MAX_WEIGHT_HZ)
+        try:
+            if kind == "reference":
+                if "bandwidth_hz" in spec:
+                    raise ParameterError("key 'bandwidth_hz' is not a property of a reference")
+                out[name] = TorqueReference(**{k: float(v) for k, v in spec.items() if k != "kind"})
+            else:
+                out[name] = LoadCell(kind=kind, **{k: float(v) for k, v in spec.items() if k != "kind"})
+        except ParameterError as exc:
+            raise SystemFileError(f"{at}: {exc}") from None
+    return out
+
+
+def _requirements_from_spec(tab, where):
+    """The ``[requirements]`` table: MarginRequirements and (max_iterations, factor), checked."""
+    from ..synthesis.margins import MarginRequirements
+
+    if tab is None:
+        return None, (MAX_MARGIN_ITERATIONS, MARGIN_FACTOR)
+    at = f"{where}: [requirements]"
+    if not isinstance(tab, dict):
+        raise SystemFileError(f"{where}: key 'requirements' must be a table")
+    bad = sorted(set(tab) - _REQUIREMENT_KEYS)
+    if bad:
+        raise SystemFileError(f"{at}: unknown key(s) {bad}; allowed {sorted(_REQUIREMENT_KEYS)}")
+    rules = dict(modulus_margin_min=("must be in (0, 1]: max |S| >= 1 in every loop", lambda v: 0 < v <= 1),
+                 disk_margin_min=("must be in (0, 2)", lambda v: 0 < v < 2),
+                 gain_margin_db_min=("must be a positive number of dB", lambda v: 0 < v < 1e3),
+                 phase_margin_deg_min=("must be in (0, 180) degrees", lambda v: 0 < v < 180))
+    req = {k: _number(tab, k, at, *rules[k]) for k in rules if k in tab}
+    n = tab.get("max_iterations", MAX_MARGIN_ITERATIONS)
+    if isinstance(n, bool) or not isinstance(n, int) or not 0 <= n <= 50:
+        raise SystemFileError(f"{at}: key 'max_iterations' = {n!r} violates the rule: must be an integer from 0 to 50")
+    factor = _number(tab, "factor", at, "must be a number in (1, 100]", lambda v: 1 < v <= 100, default=MARGIN_FACTOR)
+    if not req:
+        raise SystemFileError(f"{at}: requires nothing; give at least one of {sorted(rules)}")
+    return MarginRequirements(**req), (n, factor)
 
 
 def run_design(path):

@@ -19,7 +19,9 @@ from ..deprecation import moved_names
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, {
     ".evaluation": ["evaluate_design"],
-    ".loop": ["close_loop", "controller_signals"],
+    ".loop": ["close_loop", "controller_signals", "sensed_plant"],
+    ".margins": ["MarginRequirements", "MarginVerdict", "input_loop", "judge_margins", "loop_margins",
+                 "require_margins"],
     ".linear_quadratic": ["lqg"],
     ".plant": ["GeneralizedPlant", "as_generalized_plant", "generalized_plant", "lower_lft"],
     ".preconditions": ["check_preconditions"],

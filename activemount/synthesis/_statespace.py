@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 
-__all__ = ["abcd", "freqresp"]
+__all__ = ["abcd", "freqresp", "grid_hinf_norm", "is_stable"]
 
 
 def abcd(sys):
@@ -63,3 +64,76 @@ def freqresp(A, B, C, D, w, chunk=256):
         X = np.linalg.solve(M, np.broadcast_to(Bq, (ww.size,) + Bq.shape))
         out[k:k + chunk] = Cq[None] @ X + D[None]
     return out
+
+
+def is_stable(sys, rtol=1e-12):
+    """True if every pole has ``Re < -rtol * max(1, |pole|)`` (continuous time).
+
+    Parameters
+    ----------
+    sys : control.StateSpace or LTI
+        The system (its ``A`` matrix is used).
+    rtol : float
+        Relative stability margin.
+
+    Returns
+    -------
+    bool
+    """
+    A = abcd(sys)[0]
+    if A.size == 0:
+        return True
+    lam = np.linalg.eigvals(A)
+    return bool(np.all(lam.real < -rtol * np.maximum(1.0, np.abs(lam))))
+
+
+def _sigma_max(A, B, C, D, w):
+    H = freqresp(A, B, C, D, w)
+    return np.linalg.norm(H, ord=2, axis=(1, 2))
+
+
+def grid_hinf_norm(sys, points=4000):
+    """H-infinity norm from a dense log grid, refined around its largest peaks.
+
+    The grid spans two decades beyond the closed-loop poles and includes every
+    pole's imaginary part (the lightly damped resonances).  The result is a
+    lower bound of the true norm, refined to ~1e-10 relative.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or LTI
+        A stable system.
+    points : int
+        Points of the log grid before refinement.
+
+    Returns
+    -------
+    norm : float
+    peak_hz : float
+    """
+    A, B, C, D = abcd(sys)
+    if A.size == 0:
+        return float(np.linalg.norm(D, 2)), 0.0
+    lam = np.linalg.eigvals(A)
+    mags = np.abs(lam[np.abs(lam) > 0])
+    lo = (mags.min() if mags.size else 1.0) / 100.0
+    hi = (mags.max() if mags.size else 1.0) * 100.0
+    w = np.unique(np.concatenate([[0.0], np.geomspace(lo, hi, int(points)), np.abs(lam.imag)]))
+    s = _sigma_max(A, B, C, D, w)
+    order = np.argsort(s)[::-1]
+    best, best_w = float(s[order[0]]), float(w[order[0]])
+    tried = 0
+    for k in order:
+        if tried >= 6:
+            break
+        if 0 < k < w.size - 1 and not (s[k] >= s[k - 1] and s[k] >= s[k + 1]):
+            continue
+        tried += 1
+        a, b = w[max(k - 1, 0)], w[min(k + 1, w.size - 1)]
+        if b <= a:
+            continue
+        res = scipy.optimize.minimize_scalar(lambda x: -_sigma_max(A, B, C, D, [x])[0], bounds=(a, b),
+                                             method="bounded", options=dict(xatol=1e-12 * max(b, 1e-300)))
+        if -res.fun > best:
+            best, best_w = float(-res.fun), float(res.x)
+    return best, best_w / (2 * np.pi)

@@ -36,8 +36,8 @@ from ..errors import ParameterError
 from ..results import Result, json_safe
 from ..validation import check
 from ._statespace import abcd, freqresp
-from .loop import close_loop
-from .plant import EFFORT_PREFIX
+from .loop import SENSED_PREFIX, close_loop, sensed_plant
+from .plant import EFFORT_PREFIX, _ss
 
 __all__ = ["ClosedLoopEvaluation", "evaluate_design", "AMPLIFICATION_BAND_HZ", "TORQUE_NM", "BAND_POINTS",
            "WIDE_POINTS"]
@@ -274,6 +274,11 @@ def _loop(result, ins, outs, monitors=()):
     gp = result.generalized_plant
     if gp.plant is not None:
         plant, K = gp.plant, result.controller
+        sensors = getattr(gp, "sensors", None) or {}
+        if sensors:  # the design's sensor models in series with what the controller measures
+            plant = sensed_plant(plant, sensors)
+            K = _ss(K.A, K.B, K.C, K.D, [SENSED_PREFIX + s if s in sensors else s for s in K.input_labels],
+                    list(K.output_labels))
         d = np.asarray(gp.state_scale[: plant.nstates]) if plant.nstates else None
     else:  # a partitioned problem: the scaled plant [w, u] -> [z, y] is the plant, named
         plant, K, d = gp.P, gp.scale_controller(result.controller), None

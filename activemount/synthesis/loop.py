@@ -26,7 +26,10 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["close_loop", "controller_signals"]
+__all__ = ["close_loop", "controller_signals", "sensed_plant", "SENSED_PREFIX"]
+
+#: Prefix of the output that is a signal seen through its sensor model ("sensed:transmission_Fr").
+SENSED_PREFIX = "sensed:"
 
 _WHERE = "close_loop"
 
@@ -78,7 +81,83 @@ def controller_signals(plant, controller, where=_WHERE):
     return dict(sensors=sensors, references=references, actuators=k_out)
 
 
-def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None, name="closed_loop"):
+def sensed_plant(plant, sensors):
+    """The plant with each sensed signal appended as an output seen through its sensor's dynamics.
+
+    A sensor model is a SISO system from the true signal to the measured one (a load cell's
+    high-pass, a reference with its mean removed).  Its input is a plant output (a force) or a plant
+    input (a measured reference such as the torque ``T``); its states are appended after the plant's,
+    in the order of ``sensors``, and its output is named ``"sensed:<signal>"``.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        Physical plant with named inputs and outputs.
+    sensors : dict
+        Signal name -> SISO ``control.StateSpace`` (or ``control.LTI``) of its sensor.
+
+    Returns
+    -------
+    control.StateSpace
+        The plant's inputs; its outputs, then ``"sensed:<signal>"`` per sensor; states the plant's, then
+        the sensors'.
+
+    Raises
+    ------
+    ParameterError
+        A sensor that is not SISO, not continuous time, or names no plant signal.
+    """
+    A, B, C, D = (np.asarray(M, float) for M in (plant.A, plant.B, plant.C, plant.D))
+    n, m = plant.nstates, plant.ninputs
+    A, B, C = A.reshape(n, n), B.reshape(n, m), C.reshape(plant.noutputs, n)
+    p_in, p_out = list(plant.input_labels), list(plant.output_labels)
+    names, states = list(p_out), list(plant.state_labels)
+    blocks = []
+    for sig, H in sensors.items():
+        if not isinstance(H, control.LTI) or H.ninputs != 1 or H.noutputs != 1 or not H.isctime():
+            raise ParameterError(f"sensed_plant: the sensor of '{sig}' must be a SISO continuous-time system")
+        H = control.ss(H)
+        if sig in p_out:
+            i = p_out.index(sig)
+            cin, din = C[i], D[i]
+        elif sig in p_in:
+            cin, din = np.zeros(n), np.eye(m)[p_in.index(sig)]
+        else:
+            raise ParameterError(f"sensed_plant: sensor '{sig}' names no plant output or input; the plant has "
+                                 f"outputs {p_out} and inputs {p_in}")
+        blocks.append((sig, H, cin, din))
+    nsx = sum(H.nstates for _, H, _, _ in blocks)
+    Aa = np.zeros((n + nsx, n + nsx))
+    Aa[:n, :n] = A
+    Ba = np.vstack([B, np.zeros((nsx, m))])
+    Ca = np.hstack([C, np.zeros((plant.noutputs, nsx))])
+    Da = D.copy()
+    k = n
+    extra_C, extra_D = [], []
+    for sig, H, cin, din in blocks:
+        a, b, c, d = (np.asarray(M, float) for M in (H.A, H.B, H.C, H.D))
+        q = H.nstates
+        a, b, c, d = a.reshape(q, q), b.reshape(q, 1), c.reshape(1, q), float(np.asarray(d).ravel()[0])
+        Aa[k:k + q, k:k + q] = a
+        Aa[k:k + q, :n] = b @ cin[None, :]
+        Ba[k:k + q] = b @ din[None, :]
+        row = np.zeros(n + nsx)
+        row[:n] = d * cin
+        row[k:k + q] = c[0]
+        extra_C.append(row)
+        extra_D.append(d * din)
+        states += [f"sensor[{sig}].x{j}" for j in range(q)]
+        names.append(SENSED_PREFIX + sig)
+        k += q
+    if blocks:
+        Ca = np.vstack([Ca, np.array(extra_C)])
+        Da = np.vstack([Da, np.array(extra_D)])
+    return control.ss(Aa, Ba, Ca, Da, inputs=p_in, outputs=names, states=states if n + nsx else None,
+                      name=plant.name)
+
+
+def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None, name="closed_loop",
+               sensors=None):
     """Closed loop of a plant and a controller, connected by signal names.
 
     Parameters
@@ -102,11 +181,16 @@ def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None
         (``x = diag(state_scale) x_s``; the input/output map is unchanged,
         the realization better conditioned).
     name : str
+    sensors : dict, optional
+        Signal name -> SISO sensor model (true signal -> measured): the controller input of that name is
+        fed the signal through its sensor (:func:`sensed_plant`), as in the design's generalized plant.
+        ``state_scale`` then covers the sensors' states too (after the plant's).
 
     Returns
     -------
     control.StateSpace
-        ``inputs -> outputs`` with those names; states: the plant's, then the controller's.
+        ``inputs -> outputs`` with those names; states: the plant's (then the sensors'), then the
+        controller's.
 
     Examples
     --------
@@ -119,6 +203,17 @@ def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None
     if not isinstance(plant, control.StateSpace) or not isinstance(controller, control.StateSpace):
         raise ParameterError(f"{_WHERE}: plant and controller must be control.StateSpace systems, got "
                              f"{type(plant).__name__} and {type(controller).__name__}")
+    if sensors:
+        sensors = {k: v for k, v in sensors.items() if k in list(controller.input_labels)}
+    if sensors:
+        controller_signals(plant, controller)  # the names are checked against the true plant first
+        free = [s for s in plant.input_labels if s not in controller.output_labels]
+        inputs = list(free) if inputs is None else list(inputs)
+        outputs = list(plant.output_labels) + list(controller.output_labels) if outputs is None else list(outputs)
+        plant = sensed_plant(plant, sensors)
+        controller = control.ss(controller.A, controller.B, controller.C, controller.D,
+                                inputs=[SENSED_PREFIX + s if s in sensors else s for s in controller.input_labels],
+                                outputs=list(controller.output_labels))
     sig = controller_signals(plant, controller)
     p_in = list(plant.input_labels)
     free = [s for s in p_in if s not in sig["actuators"]]

@@ -42,6 +42,7 @@ import numpy as np
 
 from ..errors import ParameterError, ShapeError
 from ..validation import check, check_choice
+from .loop import SENSED_PREFIX, sensed_plant
 
 __all__ = [
     "GeneralizedPlant",
@@ -52,6 +53,8 @@ __all__ = [
     "EFFORT_PREFIX",
     "NOISE_PREFIX",
     "PERF_PREFIX",
+    "DISTURBANCE_PREFIX",
+    "PLANT_INPUT_PREFIX",
     "SCALING_MODES",
 ]
 
@@ -61,6 +64,11 @@ EFFORT_PREFIX = "u:"
 NOISE_PREFIX = "n:"
 #: Prefix of a performance output whose signal is also measured ("z:front_Fr").
 PERF_PREFIX = "z:"
+#: Prefix of an exogenous input added to a control input at the plant input ("d:front_u"): an input
+#: disturbance, whose channel to ``"s:<u>"`` is the input sensitivity ``S`` (docs/theory.md#margins).
+DISTURBANCE_PREFIX = "d:"
+#: Prefix of a performance output that is the total plant input ``u + d`` of a control input ("s:front_u").
+PLANT_INPUT_PREFIX = "s:"
 #: Accepted ``scaling`` choices.
 SCALING_MODES = ("auto", "none")
 
@@ -225,6 +233,9 @@ class GeneralizedPlant:
     """Exogenous plant input names that are measured (references, e.g. the torque ``T``)."""
     weights: dict = field(default_factory=dict)
     """The weights as given (signal name -> constant or system), for the record."""
+    sensors: dict = field(default_factory=dict)
+    """Measurement name -> SISO sensor model (true signal -> measured) in series with that measurement
+    (:func:`~activemount.synthesis.loop.sensed_plant`); the closed-loop evaluation uses the same."""
 
     def __post_init__(self):
         where = type(self).__name__
@@ -429,7 +440,7 @@ def _measurement(plant, name, w, u):
 
 
 def generalized_plant(plant, w, u, z, y, weights=None, noise=None, *, scaling="auto",
-                      state_scale=None, u_scale=None, y_scale=None):
+                      state_scale=None, u_scale=None, y_scale=None, sensors=None):
     """Build the generalized plant of a design.
 
     Parameters
@@ -437,12 +448,15 @@ def generalized_plant(plant, w, u, z, y, weights=None, noise=None, *, scaling="a
     plant : control.StateSpace
         Physical plant with named inputs and outputs (SI units).
     w : list of str
-        Plant inputs that are exogenous (e.g. ``["T"]``, engine torque).
+        Plant inputs that are exogenous (e.g. ``["T"]``, engine torque), and/or ``"d:<input>"`` for a
+        disturbance added to a control input at the plant input (its channel to ``"s:<input>"`` is the
+        input sensitivity).
     u : list of str
         Plant inputs driven by the controller (e.g. ``["front_u"]``).
     z : list of str
         Performance outputs: plant output names (e.g. ``"front_Fr"``) and/or
-        ``"u:<input>"`` for the effort of a control input.  An output that is
+        ``"u:<input>"`` for the effort of a control input (the command), and/or
+        ``"s:<input>"`` for the total plant input (command plus ``"d:<input>"``).  An output that is
         also in ``y`` is labelled ``"z:<name>"`` in the generalized plant.
     y : list of str
         Measurements (the controller's inputs, in this order): plant outputs
@@ -466,6 +480,10 @@ def generalized_plant(plant, w, u, z, y, weights=None, noise=None, *, scaling="a
     state_scale, u_scale, y_scale : array_like, optional
         Explicit scalings (physical units of states / inputs / measurements)
         overriding ``scaling`` for that part.
+    sensors : dict, optional
+        Measurement name -> SISO sensor model (``control`` system from the true signal to the measured
+        one, e.g. a piezoelectric load cell's high-pass): the measurement is that signal through its
+        sensor, so the synthesis sees the sensor's dynamics (``docs/theory.md#sensors``).
 
     Returns
     -------
@@ -482,16 +500,44 @@ def generalized_plant(plant, w, u, z, y, weights=None, noise=None, *, scaling="a
         raise ParameterError(f"{_WHERE}: signals {sorted(both)} are in both 'w' and 'u'")
     weights = dict(weights or {})
     noise = dict(noise or {})
-    iw = [_index(plant.input_labels, s, "w") for s in w]
+    sensors = dict(sensors or {})
+    # input disturbances "d:<u>": exogenous, entering at the plant input of that control input
+    dist = {}
+    for s in w:
+        if s.startswith(DISTURBANCE_PREFIX):
+            name = s[len(DISTURBANCE_PREFIX):]
+            if name not in u:
+                raise ParameterError(f"{_WHERE}: 'w' entry '{s}' names '{name}', which is not in u = {u}")
+            dist[s] = u.index(name)
+    w_plant = [s for s in w if s not in dist]
+    iw_plant = {s: _index(plant.input_labels, s, "w") for s in w_plant}
     iu = [_index(plant.input_labels, s, "u") for s in u]
     y_rows = [_measurement(plant, s, w, u) for s in y]  # ("out", output index) or ("ref", position in w)
-    z_rows = []  # ("out", index) or ("eff", position in u)
+    for s, (kind, _) in zip(y, y_rows):
+        if kind == "ref" and s in dist:
+            raise ParameterError(f"{_WHERE}: 'y' names the input disturbance '{s}', which is fictitious: "
+                                 "measure a plant output or an exogenous plant input")
+    for s in sensors:
+        if s not in y:
+            raise ParameterError(f"{_WHERE}: sensor model given for '{s}', which is not a measurement (y = {y})")
+    kinds = {s: kind for s, (kind, _) in zip(y, y_rows)}
+    if sensors:
+        true_plant = plant
+        plant = sensed_plant(plant, sensors)
+        outs = list(plant.output_labels)
+        y_rows = [("out", outs.index(SENSED_PREFIX + s)) if s in sensors else r for s, r in zip(y, y_rows)]
+    z_rows = []  # ("out", index), ("eff", position in u) or ("tot", position in u)
     for s in z:
         if s.startswith(EFFORT_PREFIX):
             name = s[len(EFFORT_PREFIX):]
             if name not in u:
                 raise ParameterError(f"{_WHERE}: 'z' entry '{s}' names '{name}', which is not in u = {u}")
             z_rows.append(("eff", u.index(name)))
+        elif s.startswith(PLANT_INPUT_PREFIX):
+            name = s[len(PLANT_INPUT_PREFIX):]
+            if name not in u:
+                raise ParameterError(f"{_WHERE}: 'z' entry '{s}' names '{name}', which is not in u = {u}")
+            z_rows.append(("tot", u.index(name)))
         else:
             z_rows.append(("out", _index(plant.output_labels, s, "z")))
     for key in weights:
@@ -508,17 +554,23 @@ def generalized_plant(plant, w, u, z, y, weights=None, noise=None, *, scaling="a
     D = np.asarray(plant.D, float)
     n = A.shape[0]
     nn = len(noise_names)
-    # Extended plant: inputs [w_phys, n_phys, u], outputs [z_phys, y].
+    # Extended plant: inputs [w_phys, n_phys, u], outputs [z_phys, y].  The columns of w: a plant input's,
+    # or for an input disturbance "d:<u>" the column of its control input (it adds to the command).
+    iw = [iu[dist[s]] if s in dist else iw_plant[s] for s in w]
     Bx = np.hstack([B[:, iw], np.zeros((n, nn)), B[:, iu]])
     Cz, Dz = [], []
     for kind, i in z_rows:
         if kind == "out":
             Cz.append(C[i])
             Dz.append(np.concatenate([D[i, iw], np.zeros(nn), D[i, iu]]))
-        else:
+        else:  # the command u ("eff"), or the total plant input u + d ("tot")
             Cz.append(np.zeros(n))
             row = np.zeros(len(w) + nn + len(u))
             row[len(w) + nn + i] = 1.0
+            if kind == "tot":
+                for s, j in dist.items():
+                    if j == i:
+                        row[w.index(s)] = 1.0
             Dz.append(row)
     Nsel = np.zeros((len(y), nn))
     for k, s in enumerate(noise_names):
@@ -563,11 +615,12 @@ def generalized_plant(plant, w, u, z, y, weights=None, noise=None, *, scaling="a
     Pphys = _ss(A1, B1, C1, D1, inputs, outputs, states=states, name="generalized_plant")
     Ps, d, su, sy = _scale(Pphys, len(y), len(u), scaling, state_scale, u_scale, y_scale)
     return GeneralizedPlant(P=Ps, nmeas=len(y), ncon=len(u), state_scale=d, u_scale=su, y_scale=sy,
-                            physical=Pphys, plant=plant, w_physical=tuple(w),
-                            z_physical=tuple(s for s in z if not s.startswith(EFFORT_PREFIX)),
-                            y_physical=tuple(s for s, (kind, _) in zip(y, y_rows) if kind == "out"),
-                            y_reference=tuple(s for s, (kind, _) in zip(y, y_rows) if kind == "ref"),
-                            weights={**weights, **{NOISE_PREFIX + k: v for k, v in noise.items()}})
+                            physical=Pphys, plant=true_plant if sensors else plant, w_physical=tuple(w_plant),
+                            z_physical=tuple(s for s in z if not s.startswith((EFFORT_PREFIX, PLANT_INPUT_PREFIX))),
+                            y_physical=tuple(s for s in y if kinds[s] == "out"),
+                            y_reference=tuple(s for s in y if kinds[s] == "ref"),
+                            weights={**weights, **{NOISE_PREFIX + k: v for k, v in noise.items()}},
+                            sensors={k: sensors[k] for k in y if k in sensors})
 
 
 def as_generalized_plant(P, nmeas=None, ncon=None, *, scaling="auto"):

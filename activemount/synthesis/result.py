@@ -22,13 +22,13 @@ from dataclasses import dataclass, field
 import control
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 
 from ..deprecation import RenamedKeyDict, deprecated_alias, renamed_fields, renamed_keywords, warn_renamed
 from ..errors import NormMismatchWarning, SynthesisError
 from ..results import Result, json_safe
-from ._statespace import abcd, freqresp
+from ._statespace import abcd, grid_hinf_norm, is_stable
 from .evaluation import AMPLIFICATION_BAND_HZ, TORQUE_NM, ClosedLoopEvaluation, evaluate_design
+from .margins import input_loop, judge_margins, loop_margins
 from .plant import _ss, lower_lft
 
 __all__ = [
@@ -46,79 +46,6 @@ __all__ = [
 CLAIM_RTOL = 0.01
 #: Relative Hamiltonian/grid difference above which NormMismatchWarning is issued.
 GRID_RTOL = 0.005
-
-
-def is_stable(sys, rtol=1e-12):
-    """True if every pole has ``Re < -rtol * max(1, |pole|)`` (continuous time).
-
-    Parameters
-    ----------
-    sys : control.StateSpace or LTI
-        The system (its ``A`` matrix is used).
-    rtol : float
-        Relative stability margin.
-
-    Returns
-    -------
-    bool
-    """
-    A = abcd(sys)[0]
-    if A.size == 0:
-        return True
-    lam = np.linalg.eigvals(A)
-    return bool(np.all(lam.real < -rtol * np.maximum(1.0, np.abs(lam))))
-
-
-def _sigma_max(A, B, C, D, w):
-    H = freqresp(A, B, C, D, w)
-    return np.linalg.norm(H, ord=2, axis=(1, 2))
-
-
-def grid_hinf_norm(sys, points=4000):
-    """H-infinity norm from a dense log grid, refined around its largest peaks.
-
-    The grid spans two decades beyond the closed-loop poles and includes every
-    pole's imaginary part (the lightly damped resonances).  The result is a
-    lower bound of the true norm, refined to ~1e-10 relative.
-
-    Parameters
-    ----------
-    sys : control.StateSpace or LTI
-        A stable system.
-    points : int
-        Points of the log grid before refinement.
-
-    Returns
-    -------
-    norm : float
-    peak_hz : float
-    """
-    A, B, C, D = abcd(sys)
-    if A.size == 0:
-        return float(np.linalg.norm(D, 2)), 0.0
-    lam = np.linalg.eigvals(A)
-    mags = np.abs(lam[np.abs(lam) > 0])
-    lo = (mags.min() if mags.size else 1.0) / 100.0
-    hi = (mags.max() if mags.size else 1.0) * 100.0
-    w = np.unique(np.concatenate([[0.0], np.geomspace(lo, hi, int(points)), np.abs(lam.imag)]))
-    s = _sigma_max(A, B, C, D, w)
-    order = np.argsort(s)[::-1]
-    best, best_w = float(s[order[0]]), float(w[order[0]])
-    tried = 0
-    for k in order:
-        if tried >= 6:
-            break
-        if 0 < k < w.size - 1 and not (s[k] >= s[k - 1] and s[k] >= s[k + 1]):
-            continue
-        tried += 1
-        a, b = w[max(k - 1, 0)], w[min(k + 1, w.size - 1)]
-        if b <= a:
-            continue
-        res = scipy.optimize.minimize_scalar(lambda x: -_sigma_max(A, B, C, D, [x])[0], bounds=(a, b),
-                                             method="bounded", options=dict(xatol=1e-12 * max(b, 1e-300)))
-        if -res.fun > best:
-            best, best_w = float(-res.fun), float(res.x)
-    return best, best_w / (2 * np.pi)
 
 
 def hinf_norm(sys, *, timeout_s=30.0, return_details=False):
@@ -244,6 +171,13 @@ class DesignResult(Result):
     limits and the least-squares bound), attached by ``run_design`` for a system file's plant; ``None``
     otherwise (then :meth:`evaluate` judges no limit)."""
 
+    requirements: object = None
+    """The margins the design requires (:class:`~activemount.synthesis.margins.MarginRequirements`, the
+    design file's ``[requirements]``), or ``None``; their verdict is :attr:`margin_verdicts`."""
+    static_figures: dict = field(default_factory=dict)
+    """What slow and static signals make the actuator do, judged against the targets
+    (:func:`activemount.active.sensors.static_figures`), attached by ``run_design``; empty otherwise."""
+
     plant = deprecated_alias("plant", "generalized_plant", "DesignResult")
     # deprecated alias of norm
     objective = deprecated_alias("objective", "norm", "DesignResult")
@@ -253,6 +187,12 @@ class DesignResult(Result):
         """The generalized plant ``[w, u] -> [z, y]`` without numerical scaling, a :class:`control.StateSpace`
         (physical units of ``u`` and ``y``); ``lft`` with :attr:`controller` gives :attr:`closed_loop`."""
         return self.generalized_plant.physical
+
+    @property
+    def margin_verdicts(self):
+        """The verdict of each required margin (list of
+        :class:`~activemount.synthesis.margins.MarginVerdict`; empty without requirements)."""
+        return judge_margins(self.margins, self.requirements)
 
     @property
     def stable(self):
@@ -329,6 +269,10 @@ class DesignResult(Result):
             margins={k: v for k, v in self.margins.items() if isinstance(v, (int, float, np.floating, str))},
             solve_time_s=self.solve_time_s, band_hz=None if self.band_hz is None else list(self.band_hz),
             info={k: v for k, v in self.info.items() if isinstance(v, (str, int, float, np.floating, bool))},
+            requirements=None if not self.requirements else dict(self.requirements.required),
+            margin_verdicts=[v.to_dict() for v in self.margin_verdicts],
+            sensors=sorted(getattr(gp, "sensors", {}) or {}),
+            static_figures=dict(self.static_figures),
         )
         if evaluation:
             d["evaluation"] = self.evaluate().to_dict()
@@ -357,40 +301,45 @@ class DesignResult(Result):
                if getattr(self.generalized_plant, "y_reference", ()) else ""),
             f"  solve time         {self.solve_time_s:.3f} s",
         ]
-        for k, v in self.margins.items():
-            lines.append(f"  {k:18s} {v:.4g}" if isinstance(v, (int, float, np.floating)) else f"  {k:18s} {v}")
+        lines += self._margin_lines()
+        lines += [f"  {line}" for line in self.static_figures.get("lines", [])]
         return "\n".join(lines)
+
+    def _margin_lines(self):
+        """The margins at the plant input in words, then the verdict of each requirement."""
+        m = self.margins
+        lines = []
+        sensors = sorted(getattr(self.generalized_plant, "sensors", {}) or {})
+        if sensors:
+            lines.append(f"  sensor models      {', '.join(sensors)} (inside the synthesis plant)")
+        if "modulus_margin" in m:
+            at = m.get("modulus_margin_hz")
+            lines.append(f"  modulus margin     {m['modulus_margin']:.4g} (1/max|S| at the plant input"
+                         + (f", max|S| at {at:.4g} Hz)" if at is not None and np.isfinite(at) else ")"))
+        if "disk_margin" in m and "disk_gain_margin_db" in m:
+            lines.append(f"  disk margin        {m['disk_margin']:.4g} (gain {m['disk_gain_margin_db']:.3g} dB, "
+                         f"phase {m['disk_phase_margin_deg']:.3g} deg)")
+        if "gain_margin_db" in m:
+            lines.append(f"  gain margin        {m['gain_margin_db']:.4g} dB at {m['phase_crossover_hz']:.4g} Hz; "
+                         f"phase margin {m['phase_margin_deg']:.4g} deg at {m['gain_crossover_hz']:.4g} Hz")
+        for k in ("margins_note", "margin_error"):
+            if k in m:
+                lines.append(f"  {k.replace('_', ' '):18s} {m[k]}")
+        verdicts = self.margin_verdicts
+        if verdicts:
+            for v in verdicts:
+                lines.append(f"  requirement        {v.text()}")
+        else:
+            lines.append("  requirements       none set ([requirements] of the design file)")
+        return lines
 
 
 def _margins(gp, K):
-    """Margins of the loop broken at the plant input, ``L = -K G22`` (physical units)."""
-    # Formed from the scaled blocks (the physical realization may be ill-conditioned),
-    # then brought to physical input units: L = S_u L_s S_u^-1.
-    b = gp.blocks(scaled=True)
-    Gs = _ss(b["A"], b["B2"], b["C2"], b["D22"], gp.u, gp.y)
-    A, B, C, D = abcd(-(gp.scale_controller(K) * Gs))
-    Su, Sui = np.diag(gp.u_scale), np.diag(1.0 / gp.u_scale)
-    L = _ss(A, B @ Sui, Su @ C, Su @ D @ Sui, gp.u, gp.u)
-    lam = np.linalg.eigvals(A) if A.size else np.array([1.0])
-    mags = np.abs(lam[np.abs(lam) > 0]) if np.any(np.abs(lam) > 0) else np.array([1.0])
-    omega = np.geomspace(mags.min() / 100, mags.max() * 100, 2000)
-    out = {}
+    """Margins of the loop broken at the plant input, ``L = -K G22`` (physical units; :mod:`.margins`)."""
     try:
-        dm, dgm, dpm = control.disk_margins(L, omega)
-        out.update(disk_margin=float(dm), disk_gain_margin_db=float(dgm), disk_phase_margin_deg=float(dpm))
-    except Exception as exc:
-        out["disk_margin_error"] = str(exc)[:200]
-    if gp.ncon == 1 and gp.nmeas == 1:
-        try:
-            # On frequency data: the transfer-function route overflows its
-            # polynomials on high-order loops.
-            gm, pm, sm, wpc, wgc, _wms = control.stability_margins(control.frd(L, omega))
-            out.update(gain_margin_db=float(20 * np.log10(gm)) if np.isfinite(gm) and gm > 0 else float(gm),
-                       phase_margin_deg=float(pm), stability_margin=float(sm),
-                       phase_crossover_hz=float(wpc) / (2 * np.pi), gain_crossover_hz=float(wgc) / (2 * np.pi))
-        except Exception as exc:
-            out["margin_error"] = str(exc)[:200]
-    return out
+        return loop_margins(input_loop(gp, K))
+    except Exception as exc:  # a margin that cannot be computed is reported, never invented
+        return {"margin_error": f"{type(exc).__name__}: {str(exc)[:200]}"}
 
 
 @renamed_keywords(objective="norm")
