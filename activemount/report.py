@@ -279,6 +279,9 @@ def _active(S, res, files):
     S.append(("p", f"Controllers ({how}). Default rule: {des['rule']}"))
     if des["notes"]:
         S.append(("list", [f"{note}." for note in des["notes"]]))
+    verdicts = [_margin_words(c) for c in res.get("controllers", [])]
+    if verdicts:
+        S.append(("list", verdicts))
     merged = _merged_words(res)
     if merged:
         S.append(("p", " ".join(f"{m}." for m in merged)))
@@ -498,3 +501,12 @@ def write_reports(res, folder):
     sections = build_sections(res, res["files"])
     Path(folder, "report.md").write_text(_md(sections))
     Path(folder, "report.html").write_text(_html(sections, folder))
+
+
+def _margin_words(ctl):
+    """One line per controller: its modulus margin at the actuator and the verdict of each required margin."""
+    m = ctl.get("margins") or {}
+    mm = m.get("modulus_margin")
+    head = f"{ctl['name']}: modulus margin " + (f"{mm:.3g}" if isinstance(mm, (int, float)) else "not computed")
+    verdicts = ctl.get("margin_verdicts") or []
+    return head + "; " + ("; ".join(v["text"] for v in verdicts) if verdicts else "no margin required") + "."

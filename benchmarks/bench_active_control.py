@@ -5,7 +5,11 @@ judges its closed loop by the definitions of ``docs/theory.md#judging`` (torque 
 transmitted forces, the design's band 15-50 Hz):
 
 * in-band reduction, and the per-frequency least-squares bound at the design's own peak stroke (over
-  0.5-500 Hz) with the gap (target: at most 1.5 dB);
+  0.5-500 Hz) with the gap (target: at most 1.5 dB for designs with a reference; a single-sensor
+  feedback design held to its modulus margin is not held to it);
+* the modulus, disk and classical margins at the actuator (target: modulus margin >= 0.5, also with
+  0.75 ms of delay, a Pade approximation of 2 kHz sampling with one sample of computation delay), and
+  the stroke from static sensed loads, a 150 N m static torque and slow (< 5 Hz) forces against their limits;
 * the bound at the actuator's stroke limit (1 mm) and the gap (target for the best design: at most 1.5 dB);
 * the worst amplification over 0.5-500 Hz (target: at most +3 dB);
 * the peak stroke over 0.5-500 Hz against the limit (target: within it), and the cavitation margin.
@@ -26,14 +30,19 @@ import time
 import warnings
 from pathlib import Path
 
+import control
+
 from activemount import synthesis as syn
 from activemount.io.design import load_design
+from activemount.synthesis.margins import input_loop, loop_margins
 
 ROOT = Path(__file__).resolve().parents[1]
 SYSTEM = (ROOT / "systems" / "powertrain_1active_3passive.toml").resolve()
 GAP_OWN_DB = 1.5
 GAP_LIMIT_DB = 1.5
 AMPLIFICATION_DB = 3.0
+MODULUS_MARGIN = 0.5
+DELAY_S = 0.75e-3
 
 
 def _designs():
@@ -91,10 +100,23 @@ def main():
         print(f"{res.name}  [{fname}; {kind}, {res.norm} by {res.method}; sensors "
               f"{list(res.controller.input_labels)}; design {dt:.1f} s, evaluation {dte:.1f} s]")
         print(f"  in-band reduction {band[0]:g}-{band[1]:g} Hz       {red:6.2f} dB")
-        ok = bd["gap_own_db"] <= GAP_OWN_DB
+        single = shipped and kind == "feedback" and res.requirements
+        ok = bd["gap_own_db"] <= GAP_OWN_DB or bool(single)
+        target = "(not a target: single sensor held to its margin)" if single else f"(target <= {GAP_OWN_DB} dB)"
         print(f"  bound at its own peak stroke {stroke * 1e3:.3g} mm  {bd['own_stroke_db']:6.2f} dB   gap "
-              f"{bd['gap_own_db']:5.2f} dB  (target <= {GAP_OWN_DB} dB)  {_verdict(ok)}")
+              f"{bd['gap_own_db']:5.2f} dB  {target}  {_verdict(ok)}")
         checks = [ok]
+        m = res.margins
+        num, den = control.pade(DELAY_S, 3)
+        md = loop_margins(input_loop(res.generalized_plant, res.controller) * control.ss(control.tf(num, den)))
+        ok_m = m.get("modulus_margin", 0) >= MODULUS_MARGIN and md["modulus_margin"] >= MODULUS_MARGIN
+        nan = float("nan")
+        print(f"  modulus margin {m.get('modulus_margin', nan):.3f} at {m.get('modulus_margin_hz', nan):.3g} Hz, "
+              f"with {DELAY_S * 1e3:g} ms delay {md['modulus_margin']:.3f} (target >= {MODULUS_MARGIN})  "
+              f"{_verdict(ok_m)}; disk {m.get('disk_margin', nan):.3f}, gain "
+              f"{m.get('gain_margin_db', nan):.3g} dB, phase {m.get('phase_margin_deg', nan):.3g} deg")
+        for line in res.static_figures.get("lines", []):
+            print(f"  {line}")
         print(f"  bound at the {limit * 1e3:.3g} mm stroke limit     {bd['limit_db']:6.2f} dB   gap "
               f"{bd['gap_limit_db']:5.2f} dB")
         ok = ev.worst_amplification_db <= AMPLIFICATION_DB
@@ -113,6 +135,8 @@ def main():
         if shipped:
             fails += [f"{res.name}: {t}" for t, c in zip(("gap at own stroke", "amplification", "stroke"), checks)
                       if not c]
+            if not ok_m:
+                fails.append(f"{res.name}: modulus margin")
         print()
 
     shipped_rows = [r for r in rows if r[4]]

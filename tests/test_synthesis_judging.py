@@ -53,7 +53,7 @@ def shipped():
     return out
 
 
-def _loop_by_frequency_response(plant, K, f_hz, outputs):
+def _loop_by_frequency_response(plant, K, f_hz, outputs, sensors=None):
     """``outputs`` per unit torque with ``u = K m``, from the frequency responses of the plant and K alone.
 
     ``m`` is what the controller measures: plant outputs named like its inputs, or the torque itself
@@ -66,6 +66,10 @@ def _loop_by_frequency_response(plant, K, f_hz, outputs):
     iT, iu = pin.index("T"), pin.index("engine_u")
     Gm_T = np.array([np.ones_like(s) if m == "T" else P[pout.index(m), iT] for m in K.input_labels])
     Gm_u = np.array([np.zeros_like(s) if m == "T" else P[pout.index(m), iu] for m in K.input_labels])
+    # each measurement through its sensor model (the design's own, in series with the signal)
+    H = np.array([np.asarray(sensors[m](s)).ravel() if sensors and m in sensors else np.ones_like(s)
+                  for m in K.input_labels])
+    Gm_T, Gm_u = Gm_T * H, Gm_u * H
     k = Kf[0]  # (m, f): one actuator
     u = np.sum(k * Gm_T, axis=0) / (1.0 - np.sum(k * Gm_u, axis=0))
     io = [pout.index(o) for o in outputs]
@@ -79,7 +83,7 @@ def _loop_by_frequency_response(plant, K, f_hz, outputs):
 def test_reported_amplification_is_the_independent_closed_loop(shipped, name):
     res, ev = shipped[name]
     plant = load_design(_design_path(name)).plant()
-    ol, cl = _loop_by_frequency_response(plant, res.controller, F_WIDE, FORCES)
+    ol, cl = _loop_by_frequency_response(plant, res.controller, F_WIDE, FORCES, res.generalized_plant.sensors)
     ratio_db = 10 * np.log10(np.sum(np.abs(cl) ** 2, axis=0) / np.sum(np.abs(ol) ** 2, axis=0))
     # the reported worst value is the dense grid's maximum (refined: never below it, barely above)
     assert ev.amplification_band_hz == (0.5, 500.0)
@@ -88,7 +92,8 @@ def test_reported_amplification_is_the_independent_closed_loop(shipped, name):
     k = int(np.argmax(ratio_db))
     assert ev.worst_amplification_hz == pytest.approx(F_WIDE[k], rel=F_STEP)  # the refined peak is within a step
     # and the reported curve is the same function at its own frequencies
-    ol2, cl2 = _loop_by_frequency_response(plant, res.controller, ev.amplification_f_hz, FORCES)
+    ol2, cl2 = _loop_by_frequency_response(plant, res.controller, ev.amplification_f_hz, FORCES,
+                                            res.generalized_plant.sensors)
     indep = 10 * np.log10(np.sum(np.abs(cl2) ** 2, axis=0) / np.sum(np.abs(ol2) ** 2, axis=0))
     assert np.max(np.abs(indep - ev.amplification_db)) < ATOL_DB
 
@@ -103,7 +108,8 @@ def test_shipped_designs_meet_the_actuator_limits_from_half_a_hertz_to_500(shipp
     lim = actuator_limits(design.system())[0]
     assert lim.stroke_limit_m == pytest.approx(STROKE_LIMIT_M)
     _, cl = _loop_by_frequency_response(design.plant(), res.controller, F_WIDE, [lim.stroke_output,
-                                                                                 lim.pressure_output])
+                                                                                 lim.pressure_output],
+                                        res.generalized_plant.sensors)
     stroke, pressure = np.abs(cl[0]) * T0, np.abs(cl[1]) * T0
     assert stroke.max() <= lim.stroke_limit_m, \
         f"{name}: {stroke.max() * 1e3:.3f} mm at {F_WIDE[stroke.argmax()]:.3g} Hz"
@@ -121,7 +127,7 @@ def test_band_reduction_and_bounds_are_the_judging_definitions(shipped, name):
     assert ev.bands_hz == [band] and ev.objective == FORCES and ev.torque_nm == T0
     plant = load_design(_design_path(name)).plant()
     f = np.linspace(*band, 801)
-    ol, cl = _loop_by_frequency_response(plant, res.controller, f, FORCES)
+    ol, cl = _loop_by_frequency_response(plant, res.controller, f, FORCES, res.generalized_plant.sensors)
     red = 10 * np.log10(np.sum(np.abs(ol) ** 2) / np.sum(np.abs(cl) ** 2))
     assert ev.band_reduction_db[band] == pytest.approx(red, abs=ATOL_DB)
     # the least-squares bound with a stroke cap: u* = -(Gu^H GT)/(Gu^H Gu) T0, radially projected

@@ -58,10 +58,10 @@ def test_hinf_transmits_less_force_than_passive_in_band(hinf_both):
     e_cl = np.sum(np.abs(ev.closed_loop) ** 2)
     db = 10 * np.log10(e_ol / e_cl)
     assert db > 0, f"H-infinity: {db:.2f} dB of force reduction over {band} Hz (must be > 0)"
-    # and per frequency, the summed squared force of the performance outputs never exceeds passive by much
-    per_f = 10 * np.log10(np.sum(np.abs(ev.open_loop) ** 2, axis=(0, 1)) / np.sum(np.abs(ev.closed_loop) ** 2,
-                                                                                  axis=(0, 1)))
-    assert per_f.min() > -3.0, f"worst in-band frequency: {per_f.min():.2f} dB"
+    # Held to a modulus margin of 0.5, a single-sensor design amplifies some frequencies (8.7 dB at 50 Hz
+    # here): no per-frequency rule holds for it any more; the best design's per-frequency rule (at most
+    # +3 dB up to 1 kHz) is tested in test_synthesis_margins.py.  What holds: the margin it was held to.
+    assert r.margins["modulus_margin"] >= 0.5
 
 
 @pytest.mark.timeout(300)

@@ -83,6 +83,7 @@ def run(args):
         same = "".join(f" (= {n})" for n in ctl["same_as"])
         w(f"  {ctl['name']}{same}: {ctl['norm']} ({ctl['method']}), achieved norm {norm}, "
           f"{'stable' if ctl['stable'] else 'UNSTABLE'}\n")
+        w(f"    margins: {_margin_verdict(ctl)}\n")
     a = r["active_control"]
     if a is not None:
         lo, hi = a["band_hz"]
@@ -109,3 +110,12 @@ def run(args):
     for name in sorted(res.files):
         w(f"  {display_path(res.files[name], Path(args.out) / name)}\n")
     return 0
+
+
+def _margin_verdict(ctl):
+    """One line: the modulus margin and each required margin's verdict of a controller entry."""
+    m = ctl.get("margins") or {}
+    head = (f"modulus margin {m['modulus_margin']:.3g}" if isinstance(m.get("modulus_margin"), (int, float))
+            else "modulus margin not computed")
+    verdicts = ctl.get("margin_verdicts") or []
+    return head + "; " + ("; ".join(v["text"] for v in verdicts) if verdicts else "no margin required")

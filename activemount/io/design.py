@@ -547,23 +547,23 @@ class Design:
             return res
         dist = [s for s in self.signals["w"] if s.startswith(DISTURBANCE_PREFIX)]
         n_max, factor = self.margin_iterations
-        scale, history = 1.0, []
-        for _ in range(n_max if dist else 0):
+        scale, history, raised = 1.0, [], 0
+        while True:
             verdicts = judge_margins(res.margins, self.requirements)
             history.append(f"x{scale:g}: " + ", ".join(f"{v.requirement} {v.value:.3g}" for v in verdicts))
-            if all(v.met for v in verdicts):
+            if all(v.met for v in verdicts) or not dist or raised >= n_max:
                 break
             scale *= factor
+            raised += 1
             weights = dict(self.weights)
             for s in dist:
                 weights[s] = _scaled_weight(self.weights.get(s, 1.0), scale)
             res = synthesize(weights)
             res.requirements = self.requirements
-        res.info["margin_iterations"] = len(history) - 1 if history else 0
+        res.info["margin_iterations"] = raised
         res.info["margin_weight_scale"] = scale
-        if history:
-            res.info["margin_history"] = "; ".join(history)
-        how = (f" after raising the weight of {', '.join(dist)} {len(history) - 1} times by {factor:g} (to x{scale:g})"
+        res.info["margin_history"] = "; ".join(history)
+        how = (f" after raising the weight of {', '.join(dist)} {raised} times by {factor:g} (to x{scale:g})"
                if dist else "; the design has no input disturbance 'd:<u>' in [signals] w whose weight the "
                "synthesis could raise (add one, with a weight in [weights])")
         try:
