@@ -213,14 +213,16 @@ def design_problems(design, system):
         inputs += list(WRENCH_INPUTS)
     outputs = set(system.output_names())
     problems = []
-    for key, names, have, what in (("w", design.signals["w"], set(inputs), "an input"),
-                                   ("u", design.signals["u"], set(inputs), "an input"),
+    # an input disturbance "d:<u>" (w) and a total plant input "s:<u>" (z) name an actuator input of u
+    have_w = set(inputs) | {f"d:{u}" for u in design.signals["u"] if u in inputs}
+    for key, names, have, what in (("u", design.signals["u"], set(inputs), "an input"),
+                                   ("w", design.signals["w"], have_w, "an input"),
                                    # a measurement is a plant output, or a measured reference (one of w)
                                    ("y", design.signals["y"], outputs | (set(design.signals["w"]) & set(inputs)),
                                     "an output (or a measured input of w)")):
         problems += [f"signal {n!r} ({key}) is not {what} of the plant" for n in names if n not in have]
     for n in design.signals["z"]:
-        ok = n[2:] in inputs if n.startswith("u:") else n in outputs
+        ok = n[2:] in inputs if n.startswith(("u:", "s:")) else n in outputs
         if not ok:
             problems.append(f"signal {n!r} (z) is not {'an input' if n.startswith('u:') else 'an output'} of the "
                             "plant")

@@ -88,9 +88,17 @@ def test_results_are_the_physics(default_study):
             assert ln["cavitation_margin_pa"]["engine_u"] > 0
 
 
-def _band_reduction(system, K, objective, band, T0):
-    """Band reduction of a controller from control.interconnect (independent of the study's evaluation)."""
+def _band_reduction(system, K, objective, band, T0, sensors=None):
+    """Band reduction of a controller from control.interconnect (independent of the study's evaluation).
+
+    ``sensors`` (measurement -> SISO sensor model) are put in front of the controller: ``K diag(H)``."""
     import control
+
+    if sensors:
+        H = control.append(*[control.ss(sensors[m]) if m in sensors else control.ss([], [], [], [[1.0]])
+                             for m in K.input_labels])
+        KH = control.ss(K) * H
+        K = control.ss(KH.A, KH.B, KH.C, KH.D, inputs=list(K.input_labels), outputs=list(K.output_labels))
 
     loop = control.interconnect([system.plant(), K], inplist=["T"], outlist=objective, inputs=["T"],
                                 outputs=objective, check_unused=False)
@@ -117,7 +125,8 @@ def test_active_control_lines_against_independent_computations(default_study):
     for d in default_study.design_results:
         if "T" in d.controller.input_labels:
             continue  # the 2-DOF controller measures the torque, a plant input: checked in test_feedforward
-        assert lines[d.name]["reduction_db"] == pytest.approx(_band_reduction(system, d.controller, FOUR, band, T0),
+        assert lines[d.name]["reduction_db"] == pytest.approx(_band_reduction(system, d.controller, FOUR, band, T0,
+                                                                              d.generalized_plant.sensors),
                                                               abs=2e-3), d.name
 
 
