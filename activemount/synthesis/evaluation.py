@@ -45,7 +45,7 @@ from ..results import Result, json_safe
 from ..validation import check
 from ._statespace import abcd, freqresp
 from .implementation import sampled_plant
-from .loop import close_loop
+from .loop import close_loop, with_sensors
 from .plant import EFFORT_PREFIX
 
 __all__ = ["ClosedLoopEvaluation", "evaluate_design", "AMPLIFICATION_BAND_HZ", "TORQUE_NM", "BAND_POINTS",
@@ -289,16 +289,24 @@ def _loop(result, ins, outs, monitors=(), implementation=None):
     discrete controller.  Each loop is ``(A, B, C, D, dt)``, ``dt = None`` in continuous time.
     """
     gp = result.generalized_plant
+    sensors = getattr(gp, "sensors", None) or {}
+    if implementation is not None:
+        # the physical plant (no delay approximation) and the discrete controller, both through the sensors;
+        # the design's state scaling for the plant's own states, none for the sensors' (they come last)
+        plant, K = implementation.plant, implementation.controller
+        n = plant.nstates
+        d = np.asarray(gp.state_scale[:n]) if gp.plant is not None and n else None
+        plant, K = with_sensors(plant, K, sensors)
+        if d is not None:
+            d = np.concatenate([d, np.ones(plant.nstates - n)])
+        return _sampled_data_loops(plant, K, ins, outs, list(gp.u), list(monitors), d)
     if gp.plant is not None:
-        plant, K = gp.plant, result.controller
+        # the design's sensor models in series with what the controller measures
+        plant, K = with_sensors(gp.plant, result.controller, sensors)
         d = np.asarray(gp.state_scale[: plant.nstates]) if plant.nstates else None
     else:  # a partitioned problem: the scaled plant [w, u] -> [z, y] is the plant, named
         plant, K, d = gp.P, gp.scale_controller(result.controller), None
     dt = None
-    if implementation is not None:
-        plant, K = implementation.plant, implementation.controller
-        d = d[: plant.nstates] if d is not None else None  # the delay approximation's states come last
-        return _sampled_data_loops(plant, K, ins, outs, list(gp.u), list(monitors), d)
     cl = close_loop(plant, K, inputs=ins, outputs=outs + list(gp.u) + list(monitors), state_scale=d)
     A, B, C, D = abcd(plant)
     if d is not None:

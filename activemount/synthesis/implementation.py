@@ -35,7 +35,8 @@ from ..errors import ParameterError, SynthesisError
 from ..results import Result, json_safe
 from ..validation import check
 from ._statespace import abcd
-from .loop import close_loop, controller_signals, loop_margins
+from .loop import close_loop, controller_signals, with_sensors
+from .margins import loop_margins_on_grid
 
 __all__ = [
     "PADE_ORDER",
@@ -553,7 +554,7 @@ def sampled_margins(plant, controller_d, *, state_scale=None, points=2000, f_low
     Returns
     -------
     dict
-        :func:`~activemount.synthesis.loop.loop_margins` figures (disk margin, modulus margin
+        :func:`~activemount.synthesis.margins.loop_margins_on_grid` figures (disk margin, modulus margin
         ``1 / max sigma(S)``, classical margins of a SISO loop) and ``nyquist_hz``.
     """
     Pd = _as_sampled(plant, controller_d, state_scale)
@@ -581,7 +582,7 @@ def sampled_margins(plant, controller_d, *, state_scale=None, points=2000, f_low
         f_low_hz = min(0.1, float(np.min(np.abs(s))) / (2 * np.pi) / 100) if s.size else 0.1
         f_low_hz = max(f_low_hz, 1e-4)
     omega = 2 * np.pi * np.geomspace(f_low_hz, nyq * (1 - 1e-6), int(points))
-    out = loop_margins(L, omega, siso=len(iu) == 1)
+    out = loop_margins_on_grid(L, omega, siso=len(iu) == 1)
     out["nyquist_hz"] = nyq
     return out
 
@@ -750,8 +751,13 @@ def implement_design(result, plant, *, sample_rate_hz=DEFAULT_SAMPLE_RATE_HZ, de
     Kd = discretize_controller(red.controller, fs, delay_samples, prewarp_hz=prewarp_hz,
                                name=f"{result.controller.name or 'controller'} implementation")
     gp = result.generalized_plant
-    d = np.asarray(gp.state_scale[: plant.nstates]) if gp.plant is not None and plant.nstates else None
-    cl = sampled_loop(plant, Kd, state_scale=d)
+    n = plant.nstates
+    d = np.asarray(gp.state_scale[:n]) if gp.plant is not None and n else None
+    # the loop through the design's sensors (their states last, unscaled); the implementation reads true names
+    loop_plant, loop_K = with_sensors(plant, Kd, getattr(gp, "sensors", None))
+    if d is not None:
+        d = np.concatenate([d, np.ones(loop_plant.nstates - n)])
+    cl = sampled_loop(loop_plant, loop_K, state_scale=d)
     zmax = float(np.max(np.abs(np.linalg.eigvals(abcd(cl)[0])))) if cl.nstates else 0.0
     impl = ImplementationResult(controller=Kd, plant=plant, sample_rate_hz=fs, delay_samples=int(delay_samples),
                                 reduction=red, prewarp_hz=prewarp_hz, stable=zmax < 1 - 1e-12,
@@ -760,7 +766,7 @@ def implement_design(result, plant, *, sample_rate_hz=DEFAULT_SAMPLE_RATE_HZ, de
         raise SynthesisError(f"{where}: the sampled loop at {fs:g} Hz with {int(delay_samples)} sample(s) of delay and "
                              f"the {Kd.nstates}-state implementation is unstable (a pole at |z| = {zmax:.6g} >= 1); "
                              "raise sample_rate_hz, lower delay_samples or raise order")
-    impl.margins = sampled_margins(plant, Kd, state_scale=d)
+    impl.margins = sampled_margins(loop_plant, loop_K, state_scale=d)
     result.implementation_result = impl
     wide = (0.5, 0.5 * fs)
     impl.evaluation = result.evaluate(loop="sampled", amplification_band_hz=wide)

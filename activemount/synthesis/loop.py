@@ -26,7 +26,10 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["close_loop", "controller_signals", "loop_margins"]
+__all__ = ["close_loop", "controller_signals", "sensed_plant", "with_sensors", "SENSED_PREFIX"]
+
+#: Prefix of the output that is a signal seen through its sensor model ("sensed:transmission_Fr").
+SENSED_PREFIX = "sensed:"
 
 _WHERE = "close_loop"
 
@@ -78,7 +81,83 @@ def controller_signals(plant, controller, where=_WHERE):
     return dict(sensors=sensors, references=references, actuators=k_out)
 
 
-def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None, name="closed_loop"):
+def sensed_plant(plant, sensors):
+    """The plant with each sensed signal appended as an output seen through its sensor's dynamics.
+
+    A sensor model is a SISO system from the true signal to the measured one (a load cell's
+    high-pass, a reference with its mean removed).  Its input is a plant output (a force) or a plant
+    input (a measured reference such as the torque ``T``); its states are appended after the plant's,
+    in the order of ``sensors``, and its output is named ``"sensed:<signal>"``.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        Physical plant with named inputs and outputs.
+    sensors : dict
+        Signal name -> SISO ``control.StateSpace`` (or ``control.LTI``) of its sensor.
+
+    Returns
+    -------
+    control.StateSpace
+        The plant's inputs; its outputs, then ``"sensed:<signal>"`` per sensor; states the plant's, then
+        the sensors'.
+
+    Raises
+    ------
+    ParameterError
+        A sensor that is not SISO, not continuous time, or names no plant signal.
+    """
+    A, B, C, D = (np.asarray(M, float) for M in (plant.A, plant.B, plant.C, plant.D))
+    n, m = plant.nstates, plant.ninputs
+    A, B, C = A.reshape(n, n), B.reshape(n, m), C.reshape(plant.noutputs, n)
+    p_in, p_out = list(plant.input_labels), list(plant.output_labels)
+    names, states = list(p_out), list(plant.state_labels)
+    blocks = []
+    for sig, H in sensors.items():
+        if not isinstance(H, control.LTI) or H.ninputs != 1 or H.noutputs != 1 or not H.isctime():
+            raise ParameterError(f"sensed_plant: the sensor of '{sig}' must be a SISO continuous-time system")
+        H = control.ss(H)
+        if sig in p_out:
+            i = p_out.index(sig)
+            cin, din = C[i], D[i]
+        elif sig in p_in:
+            cin, din = np.zeros(n), np.eye(m)[p_in.index(sig)]
+        else:
+            raise ParameterError(f"sensed_plant: sensor '{sig}' names no plant output or input; the plant has "
+                                 f"outputs {p_out} and inputs {p_in}")
+        blocks.append((sig, H, cin, din))
+    nsx = sum(H.nstates for _, H, _, _ in blocks)
+    Aa = np.zeros((n + nsx, n + nsx))
+    Aa[:n, :n] = A
+    Ba = np.vstack([B, np.zeros((nsx, m))])
+    Ca = np.hstack([C, np.zeros((plant.noutputs, nsx))])
+    Da = D.copy()
+    k = n
+    extra_C, extra_D = [], []
+    for sig, H, cin, din in blocks:
+        a, b, c, d = (np.asarray(M, float) for M in (H.A, H.B, H.C, H.D))
+        q = H.nstates
+        a, b, c, d = a.reshape(q, q), b.reshape(q, 1), c.reshape(1, q), float(np.asarray(d).ravel()[0])
+        Aa[k:k + q, k:k + q] = a
+        Aa[k:k + q, :n] = b @ cin[None, :]
+        Ba[k:k + q] = b @ din[None, :]
+        row = np.zeros(n + nsx)
+        row[:n] = d * cin
+        row[k:k + q] = c[0]
+        extra_C.append(row)
+        extra_D.append(d * din)
+        states += [f"sensor[{sig}].x{j}" for j in range(q)]
+        names.append(SENSED_PREFIX + sig)
+        k += q
+    if blocks:
+        Ca = np.vstack([Ca, np.array(extra_C)])
+        Da = np.vstack([Da, np.array(extra_D)])
+    return control.ss(Aa, Ba, Ca, Da, inputs=p_in, outputs=names, states=states if n + nsx else None,
+                      name=plant.name)
+
+
+def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None, name="closed_loop",
+               sensors=None):
     """Closed loop of a plant and a controller, connected by signal names.
 
     Parameters
@@ -102,11 +181,16 @@ def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None
         (``x = diag(state_scale) x_s``; the input/output map is unchanged,
         the realization better conditioned).
     name : str
+    sensors : dict, optional
+        Signal name -> SISO sensor model (true signal -> measured): the controller input of that name is
+        fed the signal through its sensor (:func:`sensed_plant`), as in the design's generalized plant.
+        ``state_scale`` then covers the sensors' states too (after the plant's).
 
     Returns
     -------
     control.StateSpace
-        ``inputs -> outputs`` with those names; states: the plant's, then the controller's.
+        ``inputs -> outputs`` with those names; states: the plant's (then the sensors'), then the
+        controller's.
 
     Examples
     --------
@@ -119,6 +203,14 @@ def close_loop(plant, controller, inputs=None, outputs=None, *, state_scale=None
     if not isinstance(plant, control.StateSpace) or not isinstance(controller, control.StateSpace):
         raise ParameterError(f"{_WHERE}: plant and controller must be control.StateSpace systems, got "
                              f"{type(plant).__name__} and {type(controller).__name__}")
+    if sensors:
+        sensors = {k: v for k, v in sensors.items() if k in list(controller.input_labels)}
+    if sensors:
+        controller_signals(plant, controller)  # the names are checked against the true plant first
+        free = [s for s in plant.input_labels if s not in controller.output_labels]
+        inputs = list(free) if inputs is None else list(inputs)
+        outputs = list(plant.output_labels) + list(controller.output_labels) if outputs is None else list(outputs)
+        plant, controller = with_sensors(plant, controller, sensors)
     dt = _common_dt(plant, controller)
     sig = controller_signals(plant, controller)
     p_in = list(plant.input_labels)
@@ -208,50 +300,28 @@ def _common_dt(plant, controller):
                          "(activemount.synthesis.implementation.sampled_loop)")
 
 
-def loop_margins(L, omega, siso=None):
-    """Stability margins of a loop transfer ``L`` (negative-feedback convention, ``S = (I + L)^-1``) on a grid.
-
-    Continuous or discrete (``L`` evaluated at ``exp(j omega dt)``); the grid is the caller's choice
-    (up to the Nyquist frequency for a discrete loop).
+def with_sensors(plant, controller, sensors):
+    """The plant with its sensors (:func:`sensed_plant`) and the controller reading the sensed signals.
 
     Parameters
     ----------
-    L : control.StateSpace
-        Square loop transfer, the loop broken at the plant input.
-    omega : array_like
-        Angular frequencies (rad/s).
-    siso : bool, optional
-        Also the classical gain and phase margins and crossovers (default: when ``L`` is 1 x 1).
+    plant : control.StateSpace
+        Continuous physical plant with named signals.
+    controller : control.StateSpace
+        ``u = K y``, continuous or discrete, inputs named after the true signals it measures.
+    sensors : dict
+        Signal name -> SISO continuous sensor model; signals the controller does not read are ignored.
 
     Returns
     -------
-    dict
-        ``disk_margin``, ``disk_gain_margin_db``, ``disk_phase_margin_deg`` (``control.disk_margins``, skew 0);
-        ``modulus_margin`` (``1 / max_omega sigma_max(S)``) and ``modulus_margin_hz`` (where); for a SISO loop
-        ``gain_margin_db``, ``phase_margin_deg``, ``stability_margin``, ``phase_crossover_hz``,
-        ``gain_crossover_hz``.  A figure that cannot be computed leaves its reason under ``*_error``.
+    plant, controller : control.StateSpace
+        The sensed plant (outputs ``"sensed:<signal>"`` appended) and the same controller (same ``dt``) with
+        those inputs renamed; both unchanged without sensors.
     """
-    omega = np.asarray(omega, float)
-    siso = (L.ninputs == 1 and L.noutputs == 1) if siso is None else bool(siso)
-    out = {}
-    try:
-        dm, dgm, dpm = control.disk_margins(L, omega)
-        out.update(disk_margin=float(dm), disk_gain_margin_db=float(dgm), disk_phase_margin_deg=float(dpm))
-    except Exception as exc:
-        out["disk_margin_error"] = str(exc)[:200]
-    H = np.moveaxis(np.asarray(L.frequency_response(omega).complex).reshape(L.noutputs, L.ninputs, omega.size),
-                    -1, 0)
-    S = np.linalg.inv(np.eye(L.noutputs)[None] + H)
-    smax = np.linalg.norm(S, ord=2, axis=(1, 2))
-    k = int(np.argmax(smax))
-    out.update(modulus_margin=float(1.0 / smax[k]), modulus_margin_hz=float(omega[k] / (2 * np.pi)))
-    if siso:
-        try:
-            # On frequency data: the transfer-function route overflows its polynomials on high-order loops.
-            gm, pm, sm, wpc, wgc, _wms = control.stability_margins(control.frd(L, omega))
-            out.update(gain_margin_db=float(20 * np.log10(gm)) if np.isfinite(gm) and gm > 0 else float(gm),
-                       phase_margin_deg=float(pm), stability_margin=float(sm),
-                       phase_crossover_hz=float(wpc) / (2 * np.pi), gain_crossover_hz=float(wgc) / (2 * np.pi))
-        except Exception as exc:
-            out["margin_error"] = str(exc)[:200]
-    return out
+    sensors = {k: v for k, v in (sensors or {}).items() if k in list(controller.input_labels)}
+    if not sensors:
+        return plant, controller
+    relabeled = control.ss(controller.A, controller.B, controller.C, controller.D, controller.dt,
+                           inputs=[SENSED_PREFIX + s if s in sensors else s for s in controller.input_labels],
+                           outputs=list(controller.output_labels), name=controller.name)
+    return sensed_plant(plant, sensors), relabeled
