@@ -475,12 +475,33 @@ def build_sections(res, files):
     _active(S, res, files)
     _paths(S, res, files)
     _robustness(S, res)
+    _load_check(S, res)
     _orders(S, res, files)
     return S
 
 
 def _db_or_unstable(x, fmt="+.2f"):
     return "unstable" if x is None else f"{x:{fmt}} dB"
+
+
+def _load_check(S, res):
+    """The time-domain check in the car: per design, the peak stroke against the limit and the verdict."""
+    r = res.get("load_check")
+    if not r or not r["designs"]:
+        return
+    S.append(("h2", "Loads in the car"))
+    S.append(("p", f"Each controller's sampled loop under {r['scenario']}, the command clipped at the actuator's "
+                   "limits with anti-windup (docs/theory.md, section 13.6)."))
+    head = ["design", "peak stroke / limit (mm)", "commanded before clipping (mm)", "time at a limit (s)", "verdict"]
+    rows = []
+    for d in r["designs"]:
+        acts = list(d["peak_stroke_m"])
+        strokes = ", ".join(f"{_mm(d['peak_stroke_m'][a])} / {_mm(d['stroke_limit_m'][a])}" for a in acts)
+        rows.append([d["name"], strokes,
+                     ", ".join(_mm(d["peak_commanded_stroke_m"][a]) for a in acts),
+                     ", ".join(f"{d['saturated_time_s'][a]:.3g}" for a in acts),
+                     "within the limits" if d["within_limits"] else "; ".join(d["violations"]) or d["verdict"]])
+    S.append(("table", (head, rows)))
 
 
 def _robustness(S, res):

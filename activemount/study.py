@@ -715,6 +715,7 @@ def _compute(plan, prog):
         res["active_control"] = None
 
     res["robustness"] = _robustness_section(plan, kept, labels) if active is not None else None
+    res["load_check"] = _load_check_section(plan, kept, labels) if active is not None else None
 
     prog.step("engine orders")
     lo, hi, n = st.rpm
@@ -748,6 +749,24 @@ def _robustness_section(plan, kept, labels):
         rows.append(dict(rp.table(), uncertainty=uset.to_dict(), set_source="design file" if label in sets else
                          "default", worst_sample=rp.worst_parameters(), notes=rp.notes))
     return json_safe(dict(samples=STUDY_ROBUSTNESS_SAMPLES, seed=STUDY_ROBUSTNESS_SEED, designs=rows))
+
+
+def _load_check_section(plan, kept, labels):
+    """Per distinct controller: the time-domain check in the car with the study's static torque (static weight,
+    200 N m torque step, 0.5 g road bump, engine order 2 together; ``docs/theory.md#load-check``)."""
+    from .active.transients import LoadScenario, load_check
+
+    scenario = LoadScenario(static_torque_nm=plan.settings.static_torque_nm)
+    rows = []
+    for d, label in zip(kept, labels):
+        r = load_check(d, scenario=scenario)
+        acts = list(r.peak_stroke_m)
+        rows.append(dict(name=label, within_limits=bool(r.within_limits), peak_stroke_m=dict(r.peak_stroke_m),
+                         peak_commanded_stroke_m=dict(r.peak_commanded_stroke_m),
+                         stroke_limit_m={a: r.stroke_limit_m(a) for a in acts},
+                         saturated_time_s=dict(r.saturated_time_s), violations=list(r.violations),
+                         verdict=r.verdict))
+    return json_safe(dict(scenario=scenario.describe(), designs=rows))
 
 
 def _figures(plan, o):

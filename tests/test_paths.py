@@ -86,28 +86,31 @@ def test_the_controllers_paths_equal_their_own_interconnection(system, study):
     assert checked >= 3
 
 
-def test_the_transmission_path_rises_near_14_db_at_29_9_hz_while_the_sum_falls(study):
+def test_the_bound_raises_the_transmission_path_near_15_db_at_29_9_hz_while_the_sum_falls(study):
+    from activemount.active.comparison import PATH_WORSE_DB
+
     a = study.results["active_control"]
     lines = {ln["name"]: ln for ln in a["lines"]}
-    for name in ("powertrain H2", "powertrain H-infinity"):
-        v = lines[name]["per_output"]["transmission_Fr"]
-        # the peak sits between points of the 801-point grid (0.044 Hz apart); the lightly damped peak's value
-        # moves by a few hundredths of a dB with the grid: 0.1 dB, and one grid step and a half in frequency
-        assert v["worst_in_band_db"] == pytest.approx(13.8, abs=0.1), name
-        assert v["worst_in_band_hz"] == pytest.approx(29.9, abs=0.07), name
-        assert lines[name]["reduction_db"] > 5.0
-    bound = lines["bound within the limits"]["per_output"]["transmission_Fr"]
-    # the bound: the same frequency, a larger rise (the per-frequency optimum trades paths harder); grid as above
-    assert bound["worst_in_band_hz"] == pytest.approx(29.9, abs=0.07) and bound["worst_in_band_db"] > 13.8
-    assert lines["powertrain H2"]["worst_amplification_db"] < 1.0, "the sum's figure hides the path"
+    bound = lines["bound within the limits"]
+    v = bound["per_output"]["transmission_Fr"]
+    # the peak sits between points of the 801-point grid (0.044 Hz apart); the lightly damped peak's value
+    # moves by a few hundredths of a dB with the grid: 0.1 dB, and one grid step and a half in frequency
+    assert v["worst_in_band_db"] == pytest.approx(14.7, abs=0.1)
+    assert v["worst_in_band_hz"] == pytest.approx(29.9, abs=0.07)
+    assert bound["reduction_db"] == pytest.approx(7.17, abs=0.01)  # the bound, to its printed digits
     for ln in a["lines"][1:]:
-        words = [n for n in a["path_notes"] if n.startswith(("the bound" if ln["kind"] == "bound" else ln["name"])
-                                                            + " lowers the sum")]
-        assert len(words) == 1 and "transmission_Fr rises" in words[0] and "at 29.9 Hz" in words[0], ln["name"]
+        label = "the bound" if ln["kind"] == "bound" else ln["name"]
+        worse = [o for o, f in ln["per_output"].items()
+                 if f["change_db"] < 0 or f["worst_in_band_db"] > PATH_WORSE_DB]
+        words = [n for n in a["path_notes"] if n.startswith(label + " lowers the sum")]
+        if ln["reduction_db"] > 0 and worse:  # a note exactly where a path gets worse while the sum improves
+            assert len(words) == 1 and all(o in words[0] for o in worse), ln["name"]
+        else:
+            assert not words, ln["name"]
     assert "force moves from engine_Fr" in a["path_notes"][0]
     assert "paths.png" in study.results["files"]
     report = (study.out_dir / "report.md").read_text()
-    assert "## Per path" in report and "transmission_Fr rises 13.8 dB at 29.9 Hz" in report
+    assert "## Per path" in report and "transmission_Fr rises 14.7 dB at 29.9 Hz" in report
     assert "paths.png" in report
 
 

@@ -21,7 +21,7 @@ from activemount.io.design import load_design, run_design, uncertainty_from_spec
 
 from helpers import REPO
 
-SINGLE_SENSOR = ["powertrain_h2", "powertrain_hinf", "powertrain_lqg"]
+SINGLE_SENSOR = ["powertrain_h2", "powertrain_lqg"]
 #: Only the actuator gain varies (the issue's experiment).
 GAIN_ONLY = dict(actuator_phase_deg=(0.0, 0.0), delay_samples=0, rubber_rate=(1.0, 1.0), fluid_resistance=(1.0, 1.0))
 
@@ -29,7 +29,7 @@ GAIN_ONLY = dict(actuator_phase_deg=(0.0, 0.0), delay_samples=0, rubber_rate=(1.
 @pytest.fixture(scope="module")
 def designs():
     return {n: run_design(REPO / "designs" / f"{n}.toml", robustness=False)
-            for n in SINGLE_SENSOR + ["powertrain_h2_2dof"]}
+            for n in SINGLE_SENSOR + ["powertrain_h2_2dof", "powertrain_hinf"]}
 
 
 def _at_gain(result, g):
@@ -42,24 +42,21 @@ def test_single_sensor_designs_destabilise_at_their_gain_margin(designs, name):
     # 1 % below it the sampled loop (closed-loop poles) is stable, 1 % above unstable
     r = designs[name]
     gm = 10 ** (r.margins["gain_margin_db"] / 20)
-    assert 1.3 < gm < 1.45  # the issue's x1.375 (the H-infinity design's); all three within 1.3-1.45
+    # held to a modulus margin of 0.5 the gain margin is at least 1 / (1 - 0.5) = 2 (the issue's designs: 1.375)
+    assert gm >= 2.0 * (1 - 1e-6)  # the bound itself; 1e-6 for the refined margin's last digits
     assert _at_gain(r, 0.99 * gm).stable[0]
     assert not _at_gain(r, 1.01 * gm).stable[0]
 
 
 @pytest.mark.parametrize("name", SINGLE_SENSOR, ids=SINGLE_SENSOR)
-def test_single_sensor_designs_lose_their_reduction_near_the_margin(designs, name):
-    # the issue: the actuator gain spread costs the single-sensor designs their reduction and makes them
-    # amplify.  Measured here: at x1.25 the reduction falls from 5.2-6.0 dB to 2.6-3.8 dB and the amplification
-    # rises to +6-10 dB; at x1.33 (the target box's top) to -2.4..+0.3 dB and +17-21 dB.  Bounds with 1 dB of room
-    # for the three designs (the claim is "far below the 4 dB target", not the third digit).
+def test_single_sensor_designs_at_the_margin_hold_the_gain_box_but_reach_little(designs, name):
+    # held to the margin, the single-sensor loops stay stable over the target box x0.75-1.33 (inside their
+    # gain margin of 2), but what they reduce stays far below the 4 dB target at both ends: the architecture
+    # that reaches it is the two-degree-of-freedom design (the test below)
     r = designs[name]
-    at125, at133 = _at_gain(r, 1.25), _at_gain(r, 1.33)
-    assert at125.reduction_db[0] < 4.0 and at125.amplification_db[0] > 5.0
-    assert at133.reduction_db[0] < 1.3 and at133.amplification_db[0] > 16.0
-    # the 60-sample Monte Carlo at x0.8-1.25: falls below the 4 dB target in some samples, amplifies by > +5 dB
-    mc = robust_performance(r, UncertaintySet(actuator_gain=(0.8, 1.25), **GAIN_ONLY), samples=60, seed=1)
-    assert mc.worst()["reduction_db"] < 4.0 and mc.worst()["amplification_db"] > 5.0
+    for g in (0.75, 1.33):
+        s = _at_gain(r, g)
+        assert s.stable[0] and s.reduction_db[0] < 4.0, f"x{g}"
 
 
 def test_two_dof_design_keeps_its_reduction_over_the_gain_box(designs):
@@ -74,9 +71,10 @@ def test_two_dof_design_keeps_its_reduction_over_the_gain_box(designs):
 @pytest.mark.parametrize("name", ["powertrain_h2", "powertrain_h2_2dof"], ids=["h2", "h2_2dof"])
 def test_nominal_sample_reproduces_the_evaluation(designs, name):
     # the same loop by two routes (frequency-domain closure here, the state-space closed loop there) on the same
-    # grids: round-off only
+    # grids: round-off only.  The sampled Monte Carlo closes the continuous controller on the plant with the
+    # implementation's delay approximation, the loop the design was synthesised on: its continuous evaluation
     r = designs[name]
-    ev = r.evaluate()
+    ev = r.evaluate(loop="continuous")
     rp = _at_gain(r, 1.0)
     assert rp.reduction_db[0] == pytest.approx(ev.band_reduction_db[tuple(r.band_hz)], abs=1e-9)
     # the same nominal loop, round-off only
@@ -93,7 +91,7 @@ def test_gain_sample_matches_the_evaluation_of_a_scaled_controller(designs):
     g = 1.2
     K = r.controller
     Kg = control.ss(K.A, K.B, g * K.C, g * K.D, inputs=K.input_labels, outputs=K.output_labels)
-    ev = dataclasses.replace(r, controller=Kg).evaluate()
+    ev = dataclasses.replace(r, controller=Kg).evaluate(loop="continuous")
     s = _at_gain(r, g)
     # round-off of two closures of one loop
     assert s.reduction_db[0] == pytest.approx(ev.band_reduction_db[tuple(r.band_hz)], abs=1e-8)
@@ -131,16 +129,16 @@ def test_no_unstable_sample_inside_the_guaranteed_disk(designs, name):
     f = rp.parameters["actuator_gain"] * np.exp(1j * np.deg2rad(rp.parameters["actuator_phase_deg"]))
     inside = np.abs(_disk_delta(f, g["skew"])) < g["alpha"]
     assert np.all(rp.stable[inside])
-    if name == "powertrain_h2":  # the box is wider than the H2 design's disk: some samples lie outside, some fail
-        assert (~inside).any() and not rp.stable.all()
+    assert inside.any()  # the check has samples to check
 
 
-def test_two_dof_box_is_guaranteed_and_single_sensor_box_is_not(designs):
+def test_two_dof_boxes_are_guaranteed(designs):
     # the shipped set's box: x0.75-1.33, +-20 deg, one sample at 2 kHz
     u = UncertaintySet()
-    assert disk_check(designs["powertrain_h2_2dof"], u)["with_delay_inside"]
+    for name in ("powertrain_h2_2dof", "powertrain_hinf"):
+        assert disk_check(designs[name], u)["with_delay_inside"], name
     h2 = disk_check(designs["powertrain_h2"], u)
-    assert not h2["box_inside"] and 0 < h2["box_fraction"] < 1
+    assert h2["box_inside"] == (h2["box_fraction"] == 1.0)
 
 
 def test_perturbed_system_scales_every_rubber_rate_and_resistance(designs):

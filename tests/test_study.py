@@ -167,7 +167,6 @@ def test_results_keep_the_spectra_the_plots_show(default_study):
 
 
 def test_engine_orders_follow_the_engine_and_the_plant(default_study):
-    import control
 
     r = default_study.results
     e = r["engine_orders"]
@@ -188,16 +187,16 @@ def test_engine_orders_follow_the_engine_and_the_plant(default_study):
             assert np.all(np.array(ln["cost_n2"]) >= bound * (1 - 1e-9)), name  # nothing beats the bound
         cyc = np.array(o["convergence_cycles"], float)
         assert np.all(np.isfinite(cyc)) and np.all(cyc >= 0)
-    # a controller closed at the order frequency: the same forces as its loop from control.interconnect
-    d = next(d for d in default_study.design_results if d.name == "powertrain H-infinity")
-    loop = control.interconnect([system.plant(), d.controller], inplist=["T"], outlist=FOUR, inputs=["T"],
-                                outputs=FOUR, check_unused=False)
+    # a controller closed at the order frequency: the same forces as the design's own evaluation of its sampled
+    # loop (the exact ZOH-sampled loop, formed by names) at those frequencies; the order sweep leaves the loop's
+    # aliased images out (its command path is the hold's fundamental), an error of order (f dt)^2 relative,
+    # 1e-2 at 200 Hz and 2 kHz: 3e-2 on |F|^2
+    d = next(d for d in default_study.design_results if d.name == "powertrain H-infinity, two degrees of freedom")
     f = 2.0 * rpm / 60
-    Hcl = np.asarray(loop(2j * np.pi * f)).reshape(4, f.size) * engine.amplitude_nm(2.0, rpm)
-    # two formations of one closed loop: round-off n eps kappa(j w I - A) of the closed loop, whose A has a
-    # condition number of order 1e7 (plant and controller states in very different units): 1e-6
-    np.testing.assert_allclose(e["orders"][0]["lines"]["powertrain H-infinity"]["cost_n2"],
-                               np.sum(np.abs(Hcl) ** 2, axis=0), rtol=1e-6)
+    ev = d.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": 1.0})
+    Hcl = ev.closed_loop[:, 0, :] * engine.amplitude_nm(2.0, rpm)
+    np.testing.assert_allclose(e["orders"][0]["lines"]["powertrain H-infinity, two degrees of freedom"]["cost_n2"],
+                               np.sum(np.abs(Hcl) ** 2, axis=0), rtol=3e-2)
 
 
 def test_figures_draw_every_line_they_name_inside_their_axes(default_study):
@@ -252,7 +251,7 @@ def test_identical_designs_are_designed_once_merged_and_said_so(tmp_path, monkey
     # the same design content under two names: one synthesis, one line and one row, both names in the report
     text = (REPO / "designs" / "powertrain_hinf.toml").read_text().replace("../systems/", f"{REPO}/systems/")
     (tmp_path / "a.toml").write_text(text)
-    renamed = text.replace('name = "powertrain H-infinity"', 'name = "the same, renamed"')
+    renamed = text.replace('name = "powertrain H-infinity, two degrees of freedom"', 'name = "the same, renamed"')
     assert renamed != text
     (tmp_path / "b.toml").write_text(renamed)
     calls = []
@@ -260,14 +259,15 @@ def test_identical_designs_are_designed_once_merged_and_said_so(tmp_path, monkey
     monkeypatch.setattr(design_io.Design, "run", lambda self, *a, **k: calls.append(self.name) or run(self, *a, **k))
     monkeypatch.setattr(study, "_DESIGN_CACHE", {})
     res = run_study(DEFAULT, tmp_path / "s", designs=[tmp_path / "a.toml", tmp_path / "b.toml"], quiet=True)
-    assert calls == ["powertrain H-infinity"], "the second design has the same content: not synthesised again"
+    # the second design has the same content: not synthesised again
+    assert calls == ["powertrain H-infinity, two degrees of freedom"]
     (c,) = res.results["controllers"]
     assert c["same_as"] == c["same_content"] == ["the same, renamed"]
     names = [ln["name"] for ln in res.results["active_control"]["lines"]]
-    assert names == ["passive", "bound within the limits", "powertrain H-infinity"]
+    assert names == ["passive", "bound within the limits", "powertrain H-infinity, two degrees of freedom"]
     md = (res.out_dir / "report.md").read_text()
-    assert "the same, renamed has the same design content as powertrain H-infinity" in md
-    assert "| powertrain H-infinity = the same, renamed |" in md
+    assert "the same, renamed has the same design content as powertrain H-infinity, two degrees of freedom" in md
+    assert "| powertrain H-infinity, two degrees of freedom = the same, renamed |" in md
     # a later study of the same system in this process reuses the design; another plant does not
     run_study(DEFAULT, tmp_path / "t", designs=[tmp_path / "a.toml"], quiet=True)
     assert len(calls) == 1

@@ -27,6 +27,7 @@ def _pulse_response(Kd, n):
 
 FORCES = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq"]
 H2 = REPO / "designs" / "powertrain_h2.toml"
+H2_2DOF = REPO / "designs" / "powertrain_h2_2dof.toml"
 RATES_HZ = [1000.0, 2000.0, 5000.0, 10000.0]
 
 
@@ -46,7 +47,8 @@ def h2():
 
 @pytest.fixture(scope="module")
 def h2_rates():
-    return {fs: _run(H2, sample_rate_hz=fs) for fs in RATES_HZ}
+    # the best shipped design (two degrees of freedom), implemented at each rate
+    return {fs: _run(H2_2DOF, sample_rate_hz=fs) for fs in RATES_HZ}
 
 
 # ------------------------------------------------------------------ the pieces
@@ -180,23 +182,30 @@ def test_sampled_loop_formed_by_hand_agrees_with_the_evaluation(h2):
     iT, iu = list(P.input_labels).index("T"), list(P.input_labels).index("engine_u")
     iy = list(P.output_labels).index(Kd.input_labels[0])
     io = [list(P.output_labels).index(o) for o in FORCES]
-    # state [x, s, c]: s' = w c, c' = -w s, T = s = sin(w t) from s(0) = 0, c(0) = 1; the command u held
-    Aa = np.zeros((n + 2, n + 2))
+    # state [x, s, c, x_s]: s' = w c, c' = -w s, T = s = sin(w t) from s(0) = 0, c(0) = 1; x_s the load cell's
+    # state (the design's sensor model on the measured force); the command u held
+    sensor = h2.generalized_plant.sensors[Kd.input_labels[0]]
+    As, Bs, Cs, Ds = (np.atleast_2d(np.asarray(m, float)) for m in (sensor.A, sensor.B, sensor.C, sensor.D))
+    ns = As.shape[0]
+    N = n + 2 + ns
+    Aa = np.zeros((N, N))
     Aa[:n, :n], Aa[:n, n], Aa[n, n + 1], Aa[n + 1, n] = A, B[:, iT], w0, -w0
-    Ba = np.concatenate([B[:, iu], [0.0, 0.0]])
+    Aa[n + 2:, :n], Aa[n + 2:, n], Aa[n + 2:, n + 2:] = Bs @ C[[iy]], Bs[:, 0] * D[iy, iT], As
+    Ba = np.concatenate([B[:, iu], [0.0, 0.0], Bs[:, 0] * D[iy, iu]])
 
     def step(dt):
-        M = scipy.linalg.expm(np.block([[Aa, Ba[:, None]], [np.zeros((1, n + 3))]]) * dt)
-        return M[:n + 2, :n + 2], M[:n + 2, n + 2]
+        M = scipy.linalg.expm(np.block([[Aa, Ba[:, None]], [np.zeros((1, N + 1))]]) * dt)
+        return M[:N, :N], M[:N, N]
 
     (Ph, Gh), sub = step(h), 256
     Ps, Gs = step(h / sub)
     Ak, Bk, Ck, Dk = (np.asarray(m, float) for m in (Kd.A, Kd.B, Kd.C, Kd.D))
-    z, xk = np.concatenate([np.zeros(n), [0.0, 1.0]]), np.zeros(Ak.shape[0])
+    z, xk = np.concatenate([np.zeros(n), [0.0, 1.0], np.zeros(ns)]), np.zeros(Ak.shape[0])
     settle, last = 64 * 600, 64 * 4  # samples: 9.6 s at 2 kHz (the slowest loop mode), then 4 whole cycles
     F, ts = [], []
     for k in range(settle + last):
-        y = C[iy] @ z[:n] + D[iy, iT] * z[n]  # the sampled measurement (no feedthrough of u to y)
+        # the sampled measurement through the load cell (no feedthrough of u to the force)
+        y = (Cs @ z[n + 2:])[0] + Ds[0, 0] * (C[iy] @ z[:n] + D[iy, iT] * z[n])
         u = (Ck @ xk + Dk[:, 0] * y)[0]
         xk = Ak @ xk + Bk[:, 0] * y
         if k < settle:

@@ -57,10 +57,10 @@ def _return_difference(plant, res, f_hz):
 
 @pytest.mark.parametrize("name", POWERTRAIN)
 def test_modulus_margin_is_the_independent_return_difference(shipped, name):
-    d, res = shipped[name]
+    _, res = shipped[name]
     m = res.margins
     f = np.geomspace(0.05, 5000.0, 40001)
-    rd = np.abs(_return_difference(d.plant(), res, f))
+    rd = np.abs(_return_difference(res.generalized_plant.plant, res, f))
     k = int(np.argmin(rd))
     # the refined minimum is never above the dense grid's, and the grid (5800 points a decade) is within a
     # step of it: |1 - KG| is smooth, so within 1e-5 relative of its minimum a step away
@@ -73,8 +73,8 @@ def test_modulus_margin_is_the_independent_return_difference(shipped, name):
 @pytest.mark.parametrize("name", ["h2", "h2_2dof"])
 def test_sensitivity_from_the_closed_loop_by_names(shipped, name):
     # a disturbance d added at the actuator: the plant input is u + d = S d; the loop is closed by names
-    d, res = shipped[name]
-    plant = d.plant()
+    _, res = shipped[name]
+    plant = res.generalized_plant.plant
     A, B, C, D = (np.asarray(M, float) for M in (plant.A, plant.B, plant.C, plant.D))
     iu = list(plant.input_labels).index("engine_u")
     pd = control.ss(A, np.hstack([B, B[:, [iu]]]), C, np.hstack([D, D[:, [iu]]]),
@@ -135,12 +135,13 @@ def test_every_shipped_design_meets_its_margin_with_the_sampling_delay(shipped, 
 def test_high_pass_sensors_leave_no_dc_stroke(shipped, name):
     d, res = shipped[name]
     assert all(not s.passes_dc for s in d.sensors.values()) and set(d.sensors) == set(d.signals["y"])
-    plant = d.plant()
+    plant = res.generalized_plant.plant
     cl = syn.close_loop(plant, res.controller, inputs=["T"], outputs=["engine_x_A"],
                         sensors=res.generalized_plant.sensors)
     x0 = float(np.abs(np.asarray(cl(0.0))).ravel()[0]) * 150.0
-    # zero to round-off: the high-pass's DC gain 1 - w_c / w_c is exactly 0; the rest is eps * cond
-    assert x0 < 1e-12
+    # zero to round-off: the high-pass's DC gain 1 - w_c / w_c is exactly 0; the rest is the DC solve's eps *
+    # cond(A) of the plant with its delay approximation (cond about 1e4 in these units): 1e-10 m, a tenth of a nm
+    assert x0 < 1e-10
     fig = res.static_figures
     assert all(v < 1e-12 for v in fig["static_stroke_m_per_kn"].values())  # the same round-off
     assert fig["torque_stroke_m"] < 1e-12  # the same round-off
@@ -159,7 +160,7 @@ def test_best_shipped_design_meets_the_targets(shipped):
     assert ev.bounds[band]["gap_own_db"] <= 1.5
     assert ev.bounds[band]["limit_db"] == pytest.approx(7.17, abs=0.01)  # the bound, to its printed digits
     assert res.static_figures["within"]
-    plant = d.plant()
+    plant = res.generalized_plant.plant
     f = np.linspace(*band, 801)
     s = 2j * np.pi * f
     ol = np.asarray(plant[[plant.output_labels.index(o) for o in FORCES], [0]](s))
@@ -255,10 +256,10 @@ def test_margin_requirements_validate_and_judge():
 def test_input_disturbance_channel_is_the_input_sensitivity(shipped):
     # "d:<u>" -> "s:<u>" of the generalized plant, closed with the design's controller, is S itself
     d, res = shipped["h2"]
-    gp = syn.generalized_plant(d.plant(), w=["T", "d:engine_u"], u=["engine_u"], z=FORCES + ["s:engine_u"],
-                               y=d.signals["y"], sensors=res.generalized_plant.sensors)
+    gp = syn.generalized_plant(res.generalized_plant.plant, w=["T", "d:engine_u"], u=["engine_u"],
+                               z=FORCES + ["s:engine_u"], y=d.signals["y"], sensors=res.generalized_plant.sensors)
     cl = gp.closed_loop(res.controller)
     f = np.geomspace(1.0, 500.0, 301)
     S = np.asarray(cl[[cl.output_labels.index("s:engine_u")], [cl.input_labels.index("d:engine_u")]](2j * np.pi * f))
     # two realizations of one function: round-off only (cond <= 1e8)
-    assert np.allclose(S.ravel(), 1 / _return_difference(d.plant(), res, f), rtol=1e-6, atol=0)
+    assert np.allclose(S.ravel(), 1 / _return_difference(res.generalized_plant.plant, res, f), rtol=1e-6, atol=0)

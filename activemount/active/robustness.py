@@ -59,6 +59,7 @@ from ..errors import ParameterError
 from ..results import Result, json_safe
 from ..synthesis._statespace import abcd, freqresp
 from ..synthesis.evaluation import AMPLIFICATION_BAND_HZ, BAND_POINTS, TORQUE_NM, _wide_grid
+from ..synthesis.implementation import delay_inputs, effective_delay_s
 from ..synthesis.loop import close_loop
 from ..system.geometry import AXIS_NAMES
 from ..system.parametric import vary_mount
@@ -327,10 +328,17 @@ class _Loop:
         self.n_plant = gp.plant.nstates
         self.state_scale = np.asarray(gp.state_scale[: self.n_plant]) if self.n_plant else None
         self.Kabcd = abcd(self.controller)
+        # the loop as built: the design's sensors in series with what the controller reads, and the delay of its
+        # discrete implementation (the computation delay and half a sample for the hold, as the synthesis saw it)
+        self.sensors = dict(getattr(gp, "sensors", None) or {})
+        impl = getattr(result, "implementation_result", None)
+        self.base_delay_s = 0.0 if impl is None else effective_delay_s(impl.sample_rate_hz, impl.delay_samples)
         self.controller_poles = np.linalg.eigvals(self.Kabcd[0]) if self.Kabcd[0].size else np.zeros(0, complex)
 
     def plant(self, system):
         P = system.plant(**self.plant_options)
+        if self.base_delay_s > 0:
+            P = delay_inputs(P, self.u, self.base_delay_s)
         labels_in, labels_out = list(P.input_labels), list(P.output_labels)
         A, B, C, D = abcd(P)
         d = self.state_scale if self.state_scale is not None and A.shape[0] == self.state_scale.size else None
@@ -358,6 +366,10 @@ class _Loop:
                 Gyw[:, k], Gyu[:, k] = H[:, j, :nw], H[:, j, nw:]
             else:  # a measured reference: the exogenous input itself
                 Gyw[:, k, self.ins.index(s)] = 1.0
+            if s in self.sensors:  # what the controller reads: the signal through its sensor
+                Hs = freqresp(*abcd(self.sensors[s]), w)[:, 0, 0]
+                Gyw[:, k] *= Hs[:, None]
+                Gyu[:, k] *= Hs[:, None]
         delta = np.asarray(factor, complex).reshape(-1, 1, 1) * np.ones((w.size, 1, 1))
         M = np.eye(ny)[None] - Gyu @ (delta * K)
         Y = np.linalg.solve(M, Gyw)  # y = (I - Gyu delta K)^-1 Gyw w
@@ -372,7 +384,9 @@ class _Loop:
         """Closed-loop poles (rad/s) of the perturbed plant with the actuator gain, and the plant's poles."""
         Ak, Bk, Ck, Dk = self.Kabcd
         K = control.ss(Ak, Bk, Ck * float(gain), Dk * float(gain), inputs=self.k_in, outputs=self.u)
-        cl = close_loop(P, K, inputs=self.ins, outputs=self.outs, state_scale=d)
+        if self.sensors and d is not None:
+            d = None  # the sensors' states come after the plant's: close the loop unscaled
+        cl = close_loop(P, K, inputs=self.ins, outputs=self.outs, state_scale=d, sensors=self.sensors)
         Acl = abcd(cl)[0]
         Ap = abcd(P)[0]
         return (np.linalg.eigvals(Acl) if Acl.size else np.zeros(0, complex),
@@ -463,7 +477,7 @@ def _sample(loop, system, gain, phase_deg, delay_n, dt_s, f_band, wide, untouche
     e_ol = np.sum(np.abs(Zol[:, io]) ** 2)
     e_cl = np.sum(np.abs(Zcl[:, io]) ** 2)
     out["reduction_db"] = float(_db(e_ol, e_cl))
-    fw = _wide_grid(wide, [Ap * 1.0 if d is None else Ap * (1 / d)[:, None] * d[None, :], Acl])
+    fw = _wide_grid(wide, [(Ap * 1.0 if d is None else Ap * (1 / d)[:, None] * d[None, :], None), (Acl, None)])
 
     def ratio(Zo, Zc):
         return _db(np.sum(np.abs(Zc[:, io]) ** 2, axis=(1, 2)), np.sum(np.abs(Zo[:, io]) ** 2, axis=(1, 2)))

@@ -931,6 +931,17 @@ def simulate_loads(system, controller, scenario=None, *, sensors=None, sample_ra
     P = system.plant(wrench_inputs=True)
     p_in, p_out = list(P.input_labels), list(P.output_labels)
     meas, acts = list(Kd.input_labels), list(Kd.output_labels)
+    refs = [y for y in meas if y not in p_out and y == "T"]
+    if refs:  # a measured reference (two-degree-of-freedom designs): the torque itself, an output of the plant
+        import control
+
+        A0, B0, C0, D0 = _abcd(P)
+        Dr = np.zeros((len(refs), B0.shape[1]))
+        for r, y in enumerate(refs):
+            Dr[r, p_in.index(y)] = 1.0
+        P = control.ss(A0, B0, np.vstack([C0, np.zeros((len(refs), A0.shape[0]))]), np.vstack([D0, Dr]),
+                       inputs=p_in, outputs=p_out + refs)
+        p_out = list(P.output_labels)
     actuators = [n for n, _ in system.active_inputs]
     for y in meas:
         if y not in p_out:
@@ -1099,7 +1110,8 @@ def load_check(design, *, scenario=None, sensors=None, anti_windup=True, sample_
         Default :class:`LoadScenario` ``()`` (static weight, 200 N m step,
         0.5 g bump, order 2 at 900 rpm).
     sensors : optional
-        As for :func:`simulate_loads` (``None``: ideal cells, which pass DC).
+        As for :func:`simulate_loads`; default the design's own sensor models (the loop as built), ideal cells
+        (which pass DC) for a design without them.
     anti_windup : bool
         As for :func:`simulate_loads`.
     sample_rate_hz : float, optional
@@ -1115,5 +1127,7 @@ def load_check(design, *, scenario=None, sensors=None, anti_windup=True, sample_
         raise ParameterError(f"load_check: design {getattr(design, 'name', design)!r:.80} has no system device "
                              "attached (run it from a design file with plant = 'system')")
     scenario = LoadScenario() if scenario is None else scenario
+    if sensors is None:
+        sensors = dict(getattr(getattr(design, "generalized_plant", None), "sensors", None) or {}) or None
     return simulate_loads(system, design, scenario, sensors=sensors, anti_windup=anti_windup,
                           sample_rate_hz=sample_rate_hz)

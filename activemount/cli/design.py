@@ -36,6 +36,17 @@ def add_parser(sub):
     p.set_defaults(func=run)
 
 
+def _load_check(res):
+    """The time-domain load check in the car (static weight, torque step, road bump, engine order) of a design
+    on a system's plant with an actuator device; ``None`` otherwise."""
+    device = getattr(res, "device", None)
+    if device is None or getattr(device, "system", None) is None:
+        return None
+    from ..active.transients import LoadScenario, load_check
+
+    return load_check(res, scenario=LoadScenario(static_torque_nm=getattr(device, "static_torque_nm", 0.0) or 150.0))
+
+
 def _robustness(args, res):
     """The robust performance the options ask for (``None`` when they ask for none)."""
     from ..errors import ParameterError
@@ -61,6 +72,7 @@ def run(args):
         res = run_design(args.file, robustness=False)
         ev = res.evaluate()
         res.robustness = _robustness(args, res)
+        loads = _load_check(res)
     notes = [str(w.message) for w in caught if issubclass(w.category, NormMismatchWarning)]
     if args.png:
         from ..plotting import save_figure
@@ -71,12 +83,15 @@ def run(args):
 
         d = res.to_dict(evaluation=False)
         d["evaluation"] = ev.to_dict()
+        d["load_check"] = None if loads is None else loads.to_dict()
         d["warnings"] = notes
         sys.stdout.write(dumps(d, indent=2) + "\n")
         return 0
     w = sys.stdout.write
     w(res.summary() + "\n")
     w(ev.summary() + "\n")
+    if loads is not None:
+        w(loads.summary() + "\n")
     for n in notes:
         w(f"  warning: {n}\n")
     if args.png:
