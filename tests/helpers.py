@@ -350,3 +350,29 @@ def first_order_high_pass(f_c_hz):
 
     a = 2 * np.pi * float(f_c_hz)
     return control.ss([[-a]], [[1.0]], [[-a]], [[1.0]], inputs=["signal"], outputs=["signal"])
+
+
+@functools.cache
+def single_sensor_design_as_before(norm):
+    """The single-sensor feedback design on the transmission load cell as it was shipped before the margin,
+    sensor and implementation requirements: a DC-passing cell, a command weight flat below 40 Hz, no input
+    disturbance, the continuous controller (``norm``: ``"h2"``, ``"hinf"`` or ``"lqg"``).
+
+    The issue's findings (several millimetres of stroke from the static weight, road loads that saturate the
+    actuator) are reproduced on it; the shipped designs are checked against the limits elsewhere.
+    """
+    import dataclasses
+    import warnings
+
+    from activemount.io.design import load_design, weight_from_spec
+
+    d = load_design(REPO / "designs" / ("powertrain_lqg.toml" if norm == "lqg" else "powertrain_h2.toml"))
+    weights = {k: v for k, v in d.weights.items() if not k.startswith("d:")}
+    weights["u:engine_u"] = weight_from_spec({"gain": 1200.0 if norm == "lqg" else 500.0, "zeros_hz": [40.0, 40.0],
+                                              "poles_hz": [400.0, 400.0]})
+    signals = dict(d.signals, w=[s for s in d.signals["w"] if not s.startswith("d:")])
+    d = dataclasses.replace(d, norm=norm, signals=signals, weights=weights, noise={"transmission_Fr": 1.0},
+                            sensors={}, requirements=None, implementation=None, uncertainty=None)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return d.run()

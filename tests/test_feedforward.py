@@ -4,6 +4,7 @@ import json
 import math
 import warnings
 
+import control
 import numpy as np
 import pytest
 
@@ -221,7 +222,6 @@ def test_two_actuators_converge_to_the_complex_least_squares_optimum(system):
 
 
 def test_order_sweep_with_a_feedback_controller_against_an_independent_closed_loop(system, tmp_path):
-    import control
 
     from activemount.plotting import save_figure
 
@@ -302,17 +302,24 @@ def test_bad_inputs_of_the_harmonic_version_and_passive_systems(system):
             order_amplitudes(object())
 
 
-def test_feedback_closed_loop_of_a_shipped_design_agrees_with_its_own_evaluation(system):
-    # the order sweep closes u = K y by signal names; the design's evaluate() closes its generalized plant
-    design = am.run_design(REPO / "designs" / "powertrain_hinf.toml")
+def test_feedback_closed_loop_of_a_shipped_design_is_the_loop_as_built(system):
+    # the order sweep judges a design as it is built and judged everywhere: its discrete implementation, through
+    # its sensor models, on the sampled-data loop (validated against a time-domain simulation of the continuous
+    # plant under the held controller in tests/test_synthesis_implementation.py); not the continuous controller
+    design = am.run_design(REPO / "designs" / "powertrain_hinf.toml", robustness=False)
     rpm = np.array([900.0, 1500.0, 3000.0])
     sw = order_sweep(system, 100.0, rpm, outputs=FOUR, controller=design)
     f = 2.0 * rpm / 60
-    ev = design.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": 100.0})
     F, U = sw.feedback[0]
-    # Two realizations of one closed loop with a synthesized controller: eps x cond(sI - A_cl), with room to spare.
-    np.testing.assert_allclose(F, ev.closed_loop[:, 0, :], rtol=1e-6)
-    np.testing.assert_allclose(U, ev.actuator[:, 0, :], rtol=1e-6)
+    ev = design.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": 100.0}, device=None)
+    assert ev.sample_rate_hz == 2000.0
+    # the same loop on the same frequencies; the sweep's torque amplitude scales it: round-off
+    np.testing.assert_allclose(F, ev.closed_loop[:, 0, :], rtol=1e-12)
+    np.testing.assert_allclose(U, ev.actuator[:, 0, :], rtol=1e-12)
+    # and it is not the continuous controller's loop: the implementation's difference is visible at 100 Hz
+    cont = design.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": 100.0}, device=None,
+                           loop="continuous")
+    assert not np.allclose(F, cont.closed_loop[:, 0, :], rtol=1e-3)
 
 
 def test_two_degree_of_freedom_design_in_the_order_sweep_agrees_with_its_own_evaluation(system):

@@ -332,15 +332,17 @@ def test_hydraulic_fmu_reproduces_activemount_simulate(built, key):
 
 
 def test_closed_loop_is_the_designs_closed_loop(built):
-    # Two formations of the loop agree: the exported StateSpace (plant closed by the controller through
-    # lower_lft on named signals) and DesignResult.evaluate (its own scaled formation), T -> forces.
+    # Two formations of the loop agree: the exported StateSpace (plant closed by the controller through its
+    # sensors on named signals) and DesignResult.evaluate (its own scaled formation), T -> forces.
     from activemount import run_design
 
     result = run_design(DESIGN)
     cl = design_closed_loop(result)
     f = np.geomspace(2.0, 200.0, 120)
     outs = ["engine_Fr", "transmission_Fr", "front_Fq", "rear_Fq", "x", "rx"]
-    ev = result.evaluate(f_hz=f, outputs=outs, inputs=["T"], torque_nm=1.0)
+    # the exported loop is the continuous design's (its discrete implementation runs in an ECU, exported with
+    # activemount export controller), so it is compared with the continuous evaluation
+    ev = result.evaluate(f_hz=f, outputs=outs, inputs=["T"], torque_nm=1.0, loop="continuous")
     H_cl = np.asarray(cl(2j * np.pi * f))
     idx = [list(cl.output_labels).index(o) for o in outs]
     # Two formations of one system differ by the round-off of a solve with j w I - A, n eps kappa per frequency.
@@ -351,7 +353,9 @@ def test_closed_loop_is_the_designs_closed_loop(built):
     # and the FMU exports exactly that system
     res, spec = built("closed_loop")
     assert np.array_equal(np.asarray(spec.system.A), np.asarray(cl.A))
-    assert res.n_states == result.generalized_plant.plant.nstates + result.controller.nstates
+    # the plant's, the sensor models' (one state per first-order cell) and the controller's states
+    n_sensors = sum(s.nstates for s in result.generalized_plant.sensors.values())
+    assert res.n_states == result.generalized_plant.plant.nstates + n_sensors + result.controller.nstates
 
 
 def test_plant_fmu_is_the_systems_plant(built):

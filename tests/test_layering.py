@@ -134,10 +134,12 @@ WITHIN_LAYER = {
         ("activemount.synthesis._statespace", "activemount.synthesis.weights", "activemount.synthesis.preconditions",
          "activemount.synthesis.riccati", "activemount.synthesis.loop"),
         ("activemount.synthesis.plant", "activemount.synthesis.lmi"),
+        # the margins of a loop (continuous, or sampled on a grid)
+        ("activemount.synthesis.margins",),
         # the discrete implementation: delay model, reduction, discretisation, the sampled loop
         ("activemount.synthesis.implementation",),
         # the closed-loop figures, then the result that reports them
-        ("activemount.synthesis.evaluation", "activemount.synthesis.margins"),
+        ("activemount.synthesis.evaluation",),
         ("activemount.synthesis.result",),
         ("activemount.synthesis.synthesize",),
         ("activemount.synthesis.linear_quadratic",),

@@ -14,7 +14,7 @@ from activemount.assessment import static_deflection
 from activemount.errors import ParameterError, ShapeError, SizeLimitError
 from activemount.io.design import run_design
 
-from helpers import REPO, first_order_high_pass
+from helpers import REPO, first_order_high_pass, single_sensor_design_as_before
 
 DESIGNS = ("h2", "hinf", "lqg")
 #: The piezoelectric load cell of these tests: a first-order high-pass at 0.5 Hz (the sensors of the retuned
@@ -24,7 +24,9 @@ HP_HZ = 0.5
 
 @pytest.fixture(scope="module")
 def designs():
-    return {n: run_design(REPO / "designs" / f"powertrain_{n}.toml") for n in DESIGNS}
+    # the designs as they were shipped before the margin and sensor requirements (DC-passing): the issue's
+    # findings and the saturation; the shipped designs: test_shipped_designs_stay_within_the_limits
+    return {n: single_sensor_design_as_before(n) for n in DESIGNS}
 
 
 @pytest.fixture(scope="module")
@@ -259,3 +261,16 @@ def test_bad_simulation_input(designs, system):
     unstable = control.tf([1.0], [1.0, -1.0])
     with pytest.raises(ParameterError, match="poles must be stable"):
         tr.simulate_loads(system, d, sensors=unstable)
+
+
+@pytest.mark.parametrize("name", ["powertrain_h2", "powertrain_hinf", "powertrain_lqg", "powertrain_h2_2dof"])
+def test_shipped_designs_stay_within_the_limits(name):
+    # the shipped designs, as built (their piezoelectric cells, their discrete implementation): the combined
+    # case with the study's 150 N m static torque keeps every limit; where a limit is reached the command is
+    # clipped (the stroke never beyond it, by construction) and the loop recovers
+    d = run_design(REPO / "designs" / f"{name}.toml", robustness=False)
+    r = tr.load_check(d, scenario=tr.LoadScenario(static_torque_nm=150.0))
+    assert r.within_limits, r.verdict
+    S = r.stroke_limit_m("engine_u")
+    # the clipped stroke: at most the limit, to the round-off of the clipping (a few ulp of 1 mm)
+    assert r.peak_stroke_m["engine_u"] <= S * (1 + 1e-12)

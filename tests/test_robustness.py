@@ -60,12 +60,13 @@ def test_single_sensor_designs_at_the_margin_hold_the_gain_box_but_reach_little(
 
 
 def test_two_dof_design_keeps_its_reduction_over_the_gain_box(designs):
-    # the issue: the 2-DOF design keeps >= 4.6 dB and <= +1.4 dB with the gain x0.8-1.25; the target asks
-    # >= 4.0 dB at x0.75 and x1.33; the 0.1 dB of room is the third digit of the issue's numbers
+    # the target asks >= 4.0 dB at x0.75 and x1.33 of the best design (the issue's 2-DOF design kept >= 4.6 dB
+    # and <= +1.4 dB at x0.8-1.25 before its low-frequency command weight)
     r = designs["powertrain_h2_2dof"]
     for g in (0.75, 1.33):
         s = _at_gain(r, g)
-        assert s.stable[0] and s.reduction_db[0] >= 4.0 and s.amplification_db[0] <= 1.4 + 0.1
+        # and the nominal +3 dB target for the amplification holds at both ends too (measured 2.0-2.7 dB)
+        assert s.stable[0] and s.reduction_db[0] >= 4.0 and s.amplification_db[0] <= 3.0
 
 
 @pytest.mark.parametrize("name", ["powertrain_h2", "powertrain_h2_2dof"], ids=["h2", "h2_2dof"])

@@ -245,9 +245,10 @@ def test_pade_loop_and_sampled_loop_agree_in_band(h2_rates, fs):
     # magnitude and the order-2 Pade phase (< 0.1 degree up to omega tau = 1), 0.05 dB in this band
     for o in ["transmission_Fr", "front_Fq", "rear_Fq"]:
         assert ev.reduction_db[o][b] == pytest.approx(ec.reduction_db[o][b], abs=0.05), o
-    # engine_Fr sees the actuator directly (110 kN/m): its samples alias the hold's staircase, an error of
-    # order h: 0.5 dB of that force (0.2 dB of the objective) at 2 kHz, five times less at 10 kHz
-    tol = 0.3 * 2000.0 / fs
+    # the objective: the implementation's controller is reduced to 10 states (the discarded Hankel singular
+    # values about 1 % of the largest), which moves the band figure by up to 0.1 dB whatever the rate; the
+    # hold and Tustin add of order (f dt)^2 at 2 kHz: 0.15 dB
+    tol = 0.15
     assert ev.band_reduction_db[b] == pytest.approx(ec.band_reduction_db[b], abs=tol)
 
 

@@ -16,7 +16,7 @@ import pytest
 from activemount import synthesis as syn
 from activemount.active.sensors import STATIC_STROKE_LIMIT_M_PER_KN, LoadCell, TorqueReference, static_figures
 from activemount.errors import RequirementError, SystemFileError
-from activemount.io.design import load_design
+from activemount.io.design import load_design, weight_from_spec
 from activemount.synthesis.margins import MarginRequirements, input_loop, judge_margins, loop_margins
 
 from helpers import REPO
@@ -145,10 +145,11 @@ def test_high_pass_sensors_leave_no_dc_stroke(shipped, name):
     fig = res.static_figures
     assert all(v < 1e-12 for v in fig["static_stroke_m_per_kn"].values())  # the same round-off
     assert fig["torque_stroke_m"] < 1e-12  # the same round-off
-    # the same controller on strain-gauge cells (DC passes) commands stroke for a static load
+    # the same controller on strain-gauge cells (DC passes) commands stroke for a static load: little (the
+    # designs' command weight rises below 10 Hz), but far above the high-pass loop's round-off (1e-10 m)
     dc_sensors = {m: control.ss([], [], [], [[1.0]]) for m in res.generalized_plant.sensors}
     cl_dc = syn.close_loop(plant, res.controller, inputs=["T"], outputs=["engine_x_A"], sensors=dc_sensors)
-    assert float(np.abs(np.asarray(cl_dc(0.0))).ravel()[0]) * 150.0 > 1e-6
+    assert float(np.abs(np.asarray(cl_dc(0.0))).ravel()[0]) * 150.0 > 1e-9
 
 
 def test_best_shipped_design_meets_the_targets(shipped):
@@ -191,8 +192,11 @@ def test_sensor_models():
 def test_static_figures_flag_a_dc_passing_design(shipped):
     # the H2 problem on strain-gauge cells: the loop answers a static sensed load with stroke
     d, _ = shipped["h2"]
+    # with the command weight flat below 40 Hz (no low-frequency rise), as before the retune
+    weights = dict(d.weights, **{"u:engine_u": weight_from_spec({"gain": 500.0, "zeros_hz": [40.0, 40.0],
+                                                                 "poles_hz": [400.0, 400.0]})})
     gp = syn.generalized_plant(d.plant(), w=d.signals["w"], u=d.signals["u"], z=d.signals["z"], y=d.signals["y"],
-                               weights=d.weights, noise=d.noise)
+                               weights=weights, noise=d.noise)
     res = syn.h2(gp, method="riccati")
     res.device = d.device()
     fig = static_figures(res)

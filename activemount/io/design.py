@@ -543,13 +543,13 @@ class Design:
         from ..synthesis.synthesize import h2, hinf
 
         impl = self.implementation
-        if plant is None:
-            plant = self.plant()
-            device = self.device()
-        physical = plant
-        if impl is not None:
-            plant = self._delayed(plant)
         with time_budget(self.timeout_s, f"design file {self.path} (timeout_s)"):
+            if plant is None:
+                plant = self.plant()
+                device = self.device()
+            physical = plant
+            if impl is not None:
+                plant = self._delayed(plant)
             common = dict(timeout_s=self.timeout_s, name=self.name, band_hz=self.band_hz)
             opts = dict(self.options)
             opts.pop("scaling", None)

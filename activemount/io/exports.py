@@ -154,8 +154,9 @@ def design_closed_loop(result, name="closed_loop"):
 
     The plant's exogenous inputs ``w`` drive the plant closed by ``u = K y``
     (positive feedback, the convention of :class:`~activemount.synthesis.DesignResult`),
-    formed with :func:`activemount.synthesis.plant.lower_lft` as
-    :meth:`DesignResult.evaluate` forms it.
+    through the design's sensor models, by signal names
+    (:func:`activemount.synthesis.close_loop`, as :meth:`DesignResult.evaluate` forms the
+    continuous loop).
 
     Parameters
     ----------
@@ -168,36 +169,29 @@ def design_closed_loop(result, name="closed_loop"):
     control.StateSpace
         Inputs the physical exogenous inputs (e.g. ``T``); outputs every plant
         output, then the control inputs ``u`` (e.g. ``engine_u``, the actuator
-        command); states the plant's, then ``controller_<i>``.
+        command); states the plant's, the sensors' (``sensor_<signal>_<i>``), then ``controller_<i>``.
     """
     import control
-    import numpy as np
 
-    from ..synthesis.plant import lower_lft
+    from ..synthesis.loop import close_loop
 
     gp = result.generalized_plant
     G = getattr(gp, "plant", None)
     if G is None:
         raise ParameterError(f"design {result.name!r}: its generalized plant was given partitioned, without the "
                              "physical plant; a closed loop with named physical signals cannot be formed")
-    ins, outs = list(G.input_labels), list(G.output_labels)
-    w, u, y = list(gp.w_physical), list(gp.u), list(gp.y_physical)
-    n = G.nstates
-    A = np.asarray(G.A, float).reshape(n, n)
-    B = np.asarray(G.B, float).reshape(n, len(ins))
-    C = np.asarray(G.C, float).reshape(len(outs), n)
-    D = np.asarray(G.D, float).reshape(len(outs), len(ins))
-    iw, iu, iy = ([ins.index(s) for s in w], [ins.index(s) for s in u], [outs.index(s) for s in y])
-    nw, nu = len(w), len(u)
-    # z = [every plant output, u] (u passed through), y = measured outputs.
-    P = control.ss(A, np.hstack([B[:, iw], B[:, iu]]),
-                   np.vstack([C, np.zeros((nu, n)), C[iy]]),
-                   np.block([[D[:, iw], D[:, iu]], [np.zeros((nu, nw)), np.eye(nu)], [D[np.ix_(iy, iw)],
-                                                                                      D[np.ix_(iy, iu)]]]))
-    K = result.controller
-    Acl, Bcl, Ccl, Dcl = lower_lft(P, K, len(y), nu)
-    states = list(G.state_labels) + [f"controller_{i}" for i in range(K.nstates)]
-    return control.ss(Acl, Bcl, Ccl, Dcl, inputs=w, outputs=outs + u, states=states, name=name)
+    outs, u = list(G.output_labels), list(gp.u)
+    sensors = dict(getattr(gp, "sensors", None) or {})
+    # the loop as built: the design's plant (with the implementation's delay approximation, if any) and the
+    # continuous controller reading its sensor models, by signal names
+    cl = close_loop(G, result.controller, inputs=list(gp.w_physical), outputs=outs + u, sensors=sensors)
+    used = [s for s in sensors if s in list(result.controller.input_labels)]
+    n_sensor = cl.nstates - G.nstates - result.controller.nstates
+    states = (list(G.state_labels) + [f"sensor_{s}_{i}" for s in used for i in range(n_sensor // max(len(used), 1))]
+              + [f"controller_{i}" for i in range(result.controller.nstates)])
+    if len(states) != cl.nstates:
+        states = None
+    return control.ss(cl.A, cl.B, cl.C, cl.D, inputs=list(gp.w_physical), outputs=outs + u, states=states, name=name)
 
 
 def discrete_matrices(sys, where):

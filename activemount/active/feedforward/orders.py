@@ -102,16 +102,16 @@ class OrderSweepResult(Result):
 def _feedback_loop(system, controller, f, errs, A):
     """Closed-loop forces and commands of a controller ``u = K y`` (signals named after the plant's).
 
-    ``y`` are plant outputs (sensors) or the torque ``T`` itself (a measured reference, the
-    two-degree-of-freedom designs): that input's row is the torque amplitude, untouched by ``u``.  A design
-    result is closed as built: each measurement through its sensor model, and, with a discrete
-    implementation, the discrete controller at ``z = exp(j w dt)`` whose held command reaches the plant with
-    the hold's fundamental ``H_0(jw)`` (the sampled loop's images above the Nyquist frequency left out).
+    A design result is closed as it is built and judged, by its own evaluation
+    (:meth:`~activemount.synthesis.DesignResult.evaluate`: the design's sensor models and, with a discrete
+    implementation, the sampled-data loop).  A plain ``control.StateSpace`` is closed here on the system's
+    frequency responses: ``y`` are plant outputs (sensors) or the torque ``T`` itself (a measured reference,
+    the two-degree-of-freedom designs), whose row is the torque amplitude, untouched by ``u``.
     """
-    K = getattr(controller, "controller", controller)
-    impl = getattr(controller, "implementation_result", None)
-    gp = getattr(controller, "generalized_plant", None)
-    sensors = dict(getattr(gp, "sensors", None) or {})
+    if hasattr(controller, "evaluate") and hasattr(controller, "generalized_plant"):
+        ev = controller.evaluate(f_hz=f, outputs=list(errs), inputs=["T"], input_amplitude={"T": 1.0}, device=None)
+        return ev.closed_loop[:, 0, :] * A, ev.actuator[:, 0, :] * A
+    K = controller
     ys, us = list(K.input_labels), list(K.output_labels)
     plant_in = system.input_names
     known_out = system.output_names()
@@ -130,17 +130,7 @@ def _feedback_loop(system, controller, f, errs, A):
     ref = np.zeros((1 + len(us), f.size), complex)
     ref[0] = 1.0  # y = T: one per unit torque, no path from the commands
     Hy = np.stack([rows.get(s, ref) for s in ys]) if ys else np.zeros((0, 1 + len(us), f.size), complex)
-    for r, sname in enumerate(ys):
-        if sname in sensors:  # what the controller reads: the signal through its sensor model
-            Hy[r] = Hy[r] * np.asarray(sensors[sname](2j * np.pi * f)).reshape(1, f.size)
-    if impl is not None:
-        dt = float(impl.controller.dt)
-        Kf = np.asarray(impl.controller(np.exp(2j * np.pi * f * dt))).reshape(len(us), len(ys), f.size)
-        x = 2j * np.pi * f * dt
-        hold = (1 - np.exp(-x)) / x  # the zero-order hold's fundamental (f > 0 here)
-        Kf = Kf * hold[None, None, :]
-    else:
-        Kf = np.asarray(K(2j * np.pi * f)).reshape(len(us), len(ys), f.size)
+    Kf = np.asarray(K(2j * np.pi * f)).reshape(len(us), len(ys), f.size)
     F = np.empty((ne, f.size), complex)
     U = np.empty((len(us), f.size), complex)
     for k in range(f.size):
