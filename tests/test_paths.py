@@ -4,7 +4,6 @@ while the sum improves, and caps on single paths in the bound."""
 import types
 import warnings
 
-import control
 import numpy as np
 import pytest
 
@@ -66,24 +65,22 @@ def test_the_controllers_paths_equal_their_own_interconnection(system, study):
     P = np.asarray(system.frf(f, outputs=FOUR, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
     checked = 0
     for d in study.design_results:
-        if "T" in d.controller.input_labels or d.name not in lines:
-            continue  # the 2-DOF controller measures the torque, a plant input: its loop is not a plant feedback
-        loop = control.interconnect([system.plant(), d.controller], inplist=["T"], outlist=FOUR, inputs=["T"],
-                                    outputs=FOUR, check_unused=False)
-        F = np.asarray(loop(2j * np.pi * f)).reshape(len(FOUR), f.size) * T0
+        # the line's loop (the design's implementation on the sampled loop, through its sensors), evaluated on
+        # the band's grid by the design itself; the per-path figures are aggregated here independently
+        ev = d.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": T0}, device=None)
+        F = ev.closed_loop[:, 0, :]
         per = lines[d.name]["per_output"]
         for k, name in enumerate(FOUR):
             ratio = 20 * np.log10(np.abs(F[k]) / np.abs(P[k]))
-            # two realizations of one closed loop (python-control's interconnect against the evaluation's
-            # balanced loop), as tests/test_study.py's band reduction: 2e-3 dB
+            # the same loop on the same grid (the passive forces from the plant's own response): round-off
             assert per[name]["change_db"] == pytest.approx(
-                10 * np.log10(np.sum(np.abs(P[k]) ** 2) / np.sum(np.abs(F[k]) ** 2)), abs=2e-3), (d.name, name)
-            assert per[name]["worst_in_band_db"] == pytest.approx(ratio.max(), abs=2e-3), (d.name, name)
+                10 * np.log10(np.sum(np.abs(P[k]) ** 2) / np.sum(np.abs(F[k]) ** 2)), abs=1e-9), (d.name, name)
+            assert per[name]["worst_in_band_db"] == pytest.approx(ratio.max(), abs=1e-9), (d.name, name)
             assert per[name]["worst_in_band_hz"] == pytest.approx(f[np.argmax(ratio)], abs=1e-9)
             # the wide band holds the band, so its worst is at least the in-band one
             assert per[name]["worst_db"] >= per[name]["worst_in_band_db"]
         checked += 1
-    assert checked >= 3
+    assert checked >= 4
 
 
 def test_the_bound_raises_the_transmission_path_near_15_db_at_29_9_hz_while_the_sum_falls(study):

@@ -88,10 +88,11 @@ def test_results_are_the_physics(default_study):
             assert ln["cavitation_margin_pa"]["engine_u"] > 0
 
 
-def _band_reduction(system, K, objective, band, T0, sensors=None):
+def _band_reduction(system, K, objective, band, T0, sensors=None, plant=None):
     """Band reduction of a controller from control.interconnect (independent of the study's evaluation).
 
-    ``sensors`` (measurement -> SISO sensor model) are put in front of the controller: ``K diag(H)``."""
+    ``sensors`` (measurement -> SISO sensor model) are put in front of the controller: ``K diag(H)``; ``plant``
+    the plant to close (default the system's)."""
     import control
 
     if sensors:
@@ -100,8 +101,8 @@ def _band_reduction(system, K, objective, band, T0, sensors=None):
         KH = control.ss(K) * H
         K = control.ss(KH.A, KH.B, KH.C, KH.D, inputs=list(K.input_labels), outputs=list(K.output_labels))
 
-    loop = control.interconnect([system.plant(), K], inplist=["T"], outlist=objective, inputs=["T"],
-                                outputs=objective, check_unused=False)
+    loop = control.interconnect([system.plant() if plant is None else plant, K], inplist=["T"], outlist=objective,
+                                inputs=["T"], outputs=objective, check_unused=False)
     f = np.linspace(band[0], band[1], 801)
     Hcl = np.asarray(loop(2j * np.pi * f)).reshape(len(objective), f.size) * T0
     Hol = np.asarray(system.frf(f, outputs=objective, inputs=["T"], method="direct").frdata)[:, 0, :] * T0
@@ -121,13 +122,19 @@ def test_active_control_lines_against_independent_computations(default_study):
     assert lines["bound within the limits"]["reduction_db"] == pytest.approx(ref.reduction_db_band, abs=1e-9)
     assert a["unconstrained"]["reduction_db"] > ref.reduction_db_band  # the limits cost something here
     assert a["unconstrained"]["violations"], "the unconstrained optimum breaks the stroke limit: said in words"
-    # every feedback controller's band reduction from its own interconnection with the plant
+    # every feedback controller: its line is its discrete implementation on the sampled loop, as the design's own
+    # evaluation judges it (the same figure: 1e-9 dB of round-off), and the continuous design beside it (the
+    # line's details) is its own interconnection with the plant it was designed for, through its sensors
     for d in default_study.design_results:
+        ln = lines[d.name]
+        assert ln["details"]["loop"] == "sampled"
+        assert ln["reduction_db"] == pytest.approx(d.evaluate().band_reduction_db[band], abs=1e-9), d.name
         if "T" in d.controller.input_labels:
             continue  # the 2-DOF controller measures the torque, a plant input: checked in test_feedforward
-        assert lines[d.name]["reduction_db"] == pytest.approx(_band_reduction(system, d.controller, FOUR, band, T0,
-                                                                              d.generalized_plant.sensors),
-                                                              abs=2e-3), d.name
+        ref = _band_reduction(system, d.controller, FOUR, band, T0, d.generalized_plant.sensors,
+                              plant=d.generalized_plant.plant)
+        # two realizations of one closed loop (interconnect against the evaluation's balanced loop): 2e-3 dB
+        assert ln["details"]["continuous_reduction_db"] == pytest.approx(ref, abs=2e-3), d.name
 
 
 def test_results_keep_the_spectra_the_plots_show(default_study):
@@ -188,15 +195,14 @@ def test_engine_orders_follow_the_engine_and_the_plant(default_study):
         cyc = np.array(o["convergence_cycles"], float)
         assert np.all(np.isfinite(cyc)) and np.all(cyc >= 0)
     # a controller closed at the order frequency: the same forces as the design's own evaluation of its sampled
-    # loop (the exact ZOH-sampled loop, formed by names) at those frequencies; the order sweep leaves the loop's
-    # aliased images out (its command path is the hold's fundamental), an error of order (f dt)^2 relative,
-    # 1e-2 at 200 Hz and 2 kHz: 3e-2 on |F|^2
+    # loop at those frequencies, scaled by the engine's order torque (the order sweep judges the design as built)
     d = next(d for d in default_study.design_results if d.name == "powertrain H-infinity, two degrees of freedom")
     f = 2.0 * rpm / 60
     ev = d.evaluate(f_hz=f, outputs=FOUR, inputs=["T"], input_amplitude={"T": 1.0})
     Hcl = ev.closed_loop[:, 0, :] * engine.amplitude_nm(2.0, rpm)
+    # the same loop on the same frequencies, through JSON (repr: exact): round-off of the scaling
     np.testing.assert_allclose(e["orders"][0]["lines"]["powertrain H-infinity, two degrees of freedom"]["cost_n2"],
-                               np.sum(np.abs(Hcl) ** 2, axis=0), rtol=3e-2)
+                               np.sum(np.abs(Hcl) ** 2, axis=0), rtol=1e-9)
 
 
 def test_figures_draw_every_line_they_name_inside_their_axes(default_study):
