@@ -109,7 +109,7 @@ def implemented(monkeypatch):
     from helpers import discrete_controllers
 
     K = discrete_controllers()["sdof-tustin"]
-    monkeypatch.setattr("activemount.io.design.run_design", lambda path: _Result(K))
+    monkeypatch.setattr("activemount.io.design.run_design", lambda path, **kw: _Result(K))
     return K
 
 
@@ -185,7 +185,7 @@ def test_controller_bad_input_one_line_exit_2(tmp_path, capsys, monkeypatch, arg
     from helpers import assert_one_line_error
 
     calls = []
-    monkeypatch.setattr("activemount.io.design.run_design", lambda path: calls.append(path) or _Result(None))
+    monkeypatch.setattr("activemount.io.design.run_design", lambda path, **kw: calls.append(path) or _Result(None))
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     rc, out, err = run_cli(capsys, "export", "controller", str(DESIGN), *argv)
     assert_one_line_error(rc, out, err, match)
@@ -198,7 +198,7 @@ def test_controller_read_only_header_is_refused_before_the_design_runs(tmp_path,
 
     from helpers import assert_one_line_error
 
-    monkeypatch.setattr("activemount.io.design.run_design", lambda path: pytest.fail("the design ran"))
+    monkeypatch.setattr("activemount.io.design.run_design", lambda path, **kw: pytest.fail("the design ran"))
     header = tmp_path / "k.h"
     header.write_text("keep\n")
     os.chmod(header, 0o444)

@@ -17,7 +17,7 @@ import pytest
 from activemount.errors import ParameterError
 from activemount.io.c_source import export_c
 
-from helpers import discrete_controllers, discrete_response, discrete_test_inputs, peak_rel_err
+from helpers import REPO, discrete_controllers, discrete_response, discrete_test_inputs, peak_rel_err
 
 CC = shutil.which("gcc") or shutil.which("cc")
 needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (gcc or cc) on PATH to compile the exported C code")
@@ -189,3 +189,20 @@ def test_continuous_controller_and_float_overflow_are_refused(tmp_path):
     with pytest.raises(ParameterError, match=r"must end in \.c"):
         export_c(big, tmp_path / "k.txt")
     assert list(tmp_path.iterdir()) == []
+
+
+@needs_cc
+@pytest.mark.slow
+def test_the_shipped_implementation_exported_as_c_reproduces_its_step_response(tmp_path):
+    # the discrete controller the shipped 2-DOF design runs as (2 kHz, one sample of delay): a 100 N m torque
+    # step on the reference and a 10 N step on the force, the C code against the state space's recursion
+    from activemount.io.design import run_design
+
+    K = run_design(REPO / "designs" / "powertrain_h2_2dof.toml", robustness=False).implementation
+    assert K.dt == 0.5e-3 and K.nstates <= 12
+    U = np.zeros((K.ninputs, 400))
+    U[list(K.input_labels).index("T"), 5:] = 100.0
+    U[list(K.input_labels).index("engine_Fr"), 50:] = 10.0
+    Y, _ = _compile_and_run(tmp_path, K, "double", U)
+    Y_ref, _ = discrete_response(K, U)
+    assert peak_rel_err(Y, Y_ref) < EXACT_DOUBLE

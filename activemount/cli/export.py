@@ -189,7 +189,7 @@ def run_controller(args):
     from ..io.exports import exportable
 
     _check_controller_args(args)
-    result = run_design(args.model)
+    result = run_design(args.model, robustness=False)  # the controller only: no Monte Carlo
     Kd, text = controller_to_export(result, args.model, args.sample_rate_hz, args.discretisation)
     fmt = args.controller_format
     if fmt == "c":

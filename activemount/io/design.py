@@ -637,6 +637,12 @@ class Design:
                              reduction_tol=impl.get("reduction_tol"), where=f"{self.path}: [implementation]")
         except ParameterError as exc:
             raise SystemFileError(str(exc)) from None
+        if self.requirements:
+            # the margins the requirement is about are the implemented loop's, the one the car runs
+            from ..synthesis.margins import require_margins
+
+            require_margins(res.implementation_result.margins, self.requirements,
+                            where=f"{self.path}: the sampled loop of the [implementation]")
 
 
 def load_design(path):
