@@ -434,8 +434,11 @@ def test_design_file_is_synthesised_on_the_system_given(tmp_path):
     roll_default = am.load_system(DEFAULT).modes().natural_frequency_hz[0]
     assert roll_default - roll_soft > 0.5
     (d,) = res.design_results
-    # designed on the softer plant: its generalized plant's physical plant is that system's plant
-    np.testing.assert_array_equal(np.asarray(d.generalized_plant.plant.A), np.asarray(system.plant().A))
+    # designed on the softer plant: the physical plant of its implementation is that system's plant, and the
+    # plant the synthesis saw is that plant with the implementation's delay approximation (its states last)
+    A = np.asarray(system.plant().A)
+    np.testing.assert_array_equal(np.asarray(d.implementation_result.plant.A), A)
+    np.testing.assert_array_equal(np.asarray(d.generalized_plant.plant.A)[: A.shape[0], : A.shape[0]], A)
     passive_line, _bound, line = r["active_control"]["lines"]
     f = np.array(line["spectra"]["f_hz"])
     passive = np.array(passive_line["spectra"]["cost_n2"])

@@ -118,4 +118,6 @@ def _margin_verdict(ctl):
     head = (f"modulus margin {m['modulus_margin']:.3g}" if isinstance(m.get("modulus_margin"), (int, float))
             else "modulus margin not computed")
     verdicts = ctl.get("margin_verdicts") or []
-    return head + "; " + ("; ".join(v["text"] for v in verdicts) if verdicts else "no margin required")
+    if verdicts:  # each verdict names its margin and value
+        return "; ".join(v["text"] for v in verdicts)
+    return head + "; no margin required"

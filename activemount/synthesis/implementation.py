@@ -132,7 +132,7 @@ def delay_inputs(plant, inputs, delay_s, order=PADE_ORDER):
     -------
     control.StateSpace
         Same inputs, outputs and names; states: the plant's, then ``order`` per delayed input
-        (``delay[<input>].x<k>``).
+        (``delay_<input>_x<k>``).
     """
     if not isinstance(plant, control.StateSpace) or not plant.isctime():
         raise ParameterError(f"{_WHERE}: the plant to delay must be a continuous control.StateSpace")
@@ -156,7 +156,7 @@ def delay_inputs(plant, inputs, delay_s, order=PADE_ORDER):
     for i, s in enumerate(inputs):
         j = labels.index(s)
         r = slice(n + i * k, n + (i + 1) * k)
-        states += [f"delay[{s}].x{q}" for q in range(k)]
+        states += [f"delay_{s}_x{q}" for q in range(k)]
         An[r, r] = Ap
         An[:n, r] = np.outer(B[:, j], Cp[0])
         Bn[:n, j] = B[:, j] * Dp[0, 0]
@@ -396,7 +396,7 @@ def discretize_controller(controller, sample_rate_hz, delay_samples=DEFAULT_DELA
     -------
     control.StateSpace
         Discrete (``dt = 1 / sample_rate_hz``), inputs and outputs named as ``controller``'s; states: the
-        controller's, then ``delay_samples`` per output (``delay[<output>].z<k>``).
+        controller's, then ``delay_samples`` per output (``delay_<output>_z<k>``).
     """
     fs = check("sample_rate_hz", sample_rate_hz, shape=(), positive=True, where=_WHERE)
     q = check("delay_samples", delay_samples, shape=(), integer=True, lower=0, where=_WHERE)
@@ -432,7 +432,7 @@ def discretize_controller(controller, sample_rate_hz, delay_samples=DEFAULT_DELA
         B = np.vstack([B, E1 @ D])
         C = np.hstack([np.zeros((p, n)), Eq])
         D = np.zeros((p, m))
-        states += [f"delay[{o}].z{j + 1}" for o in controller.output_labels for j in range(q)]
+        states += [f"delay_{o}_z{j + 1}" for o in controller.output_labels for j in range(q)]
     N = A.shape[0]
     return control.ss(A.reshape(N, N), B.reshape(N, m), C.reshape(p, N), D.reshape(p, m), h,
                       inputs=list(controller.input_labels), outputs=list(controller.output_labels),
