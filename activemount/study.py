@@ -709,7 +709,8 @@ def _compute(plan, prog):
                                         static_torque_nm=st.static_torque_nm, labels=labels, same_as=merged,
                                         device=device, caps_db=caps)
         res["active_control"] = dict(active.to_dict(), objective_how=plan.objective_how,
-                                     band_source=st.band_source, notes=plan.notes + active.notes + terms_notes,
+                                     band_source=st.band_source,
+                                     notes=plan.notes + active.notes + terms_notes + _architecture_notes(active, kept),
                                      objective_terms=terms_how)
     else:
         res["active_control"] = None
@@ -749,6 +750,36 @@ def _robustness_section(plan, kept, labels):
         rows.append(dict(rp.table(), uncertainty=uset.to_dict(), set_source="design file" if label in sets else
                          "default", worst_sample=rp.worst_parameters(), notes=rp.notes))
     return json_safe(dict(samples=STUDY_ROBUSTNESS_SAMPLES, seed=STUDY_ROBUSTNESS_SEED, designs=rows))
+
+
+#: A single-sensor feedback line this far below the bound at the stroke limit (dB) gets the architecture note.
+ARCHITECTURE_GAP_DB = 3.0
+
+
+def _architecture_notes(active, kept):
+    """Where a feedback loop on one sensor, held to its margin, stays far below the bound: the number, and the
+    architecture that reaches more (feedforward from a measured reference, or engine-order feedforward)."""
+    lines = {ln.name: ln for ln in active.lines}
+    bound = next((ln for ln in active.lines if ln.kind == "bound"), None)
+    if bound is None:
+        return []
+    refs = {d.name: [s for s in d.controller.input_labels if s in d.generalized_plant.w_physical] for d in kept}
+    with_ref = [lines[n] for n, r in refs.items() if r and n in lines]
+    best = max(with_ref, key=lambda ln: ln.reduction_db, default=None)
+    notes = []
+    for d in kept:
+        ln = lines.get(d.name)
+        if ln is None or refs[d.name] or bound.reduction_db - ln.reduction_db < ARCHITECTURE_GAP_DB:
+            continue
+        held = [v.text() for v in d.margin_verdicts if v.met]
+        how = f", held to its margin ({held[0]})" if held else ""
+        alt = (f"; feedforward from the measured torque with feedback ({best.name}) reaches {best.reduction_db:.2f} dB"
+               if best is not None else "")
+        notes.append(f"{d.name}: feedback from {', '.join(d.controller.input_labels)} alone{how} reaches "
+                     f"{ln.reduction_db:.2f} dB of the {bound.reduction_db:.2f} dB bound: a single-sensor loop's "
+                     f"margin caps what it can reduce{alt}, and engine-order feedforward (activemount control) "
+                     "reaches the bound at the engine orders")
+    return notes
 
 
 def _load_check_section(plan, kept, labels):
