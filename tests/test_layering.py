@@ -47,6 +47,7 @@ PKG = Path(__file__).resolve().parents[1] / "activemount"
 LAYERS = {
     "activemount._lazy": 0,
     "activemount._version": 0,
+    "activemount._threads": 0,
     "activemount.deprecation": 0,
     "activemount.errors": 0,
     "activemount.validation": 0,

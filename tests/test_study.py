@@ -481,6 +481,24 @@ def _comparable(data):
     return data
 
 
+#: Sections recomputed by long float recursions (the Monte Carlo's solves, the load check's 2400-step sampled
+#: simulation): a different BLAS path (thread count) in an earlier test's process changes their last bits;
+#: 1e-9 relative is far above that round-off and far below any figure they print.
+ROUND_OFF_SECTIONS = ("/robustness", "/load_check")
+
+
+def _differences(x, y, path=""):
+    """Paths (and the two values) where two JSON-like trees differ (floats of ROUND_OFF_SECTIONS to 1e-9)."""
+    if isinstance(x, dict) and isinstance(y, dict):
+        return [d for k in sorted(set(x) | set(y), key=str) for d in _differences(x.get(k), y.get(k), f"{path}/{k}")]
+    if isinstance(x, list) and isinstance(y, list) and len(x) == len(y):
+        return [d for i, (p, q) in enumerate(zip(x, y)) for d in _differences(p, q, f"{path}[{i}]")]
+    if (isinstance(x, float) and isinstance(y, float) and path.startswith(ROUND_OFF_SECTIONS)
+            and x == pytest.approx(y, rel=1e-9, abs=1e-300)):  # the reason: ROUND_OFF_SECTIONS
+        return []
+    return [] if x == y else [f"{path}: {str(x)[:60]} != {str(y)[:60]}"]
+
+
 @pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tmp_path, monkeypatch):
@@ -498,9 +516,11 @@ def test_the_same_system_named_three_ways_gives_the_same_study(default_study, tm
     assert a["designs"]["source"] == b["designs"]["source"] == c["designs"]["source"] == "shipped"
     c["system"]["name"] = a["system"]["name"]  # the copy is named after its file
     c["designs"]["notes"] = [n.replace("my_powertrain", a["system"]["name"]) for n in c["designs"]["notes"]]
-    assert a == b
-    assert json.dumps(a, sort_keys=True) == json.dumps(c, sort_keys=True).replace("my_powertrain",
-                                                                                   a["system"]["name"])
+    diffs = _differences(a, b)
+    assert not diffs, "; ".join(diffs[:12])
+    c = json.loads(json.dumps(c, sort_keys=True).replace("my_powertrain", a["system"]["name"]))
+    diffs = _differences(a, c)
+    assert not diffs, "; ".join(diffs[:12])
 
 
 # ----------------------------------------------------------------- requirements

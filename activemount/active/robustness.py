@@ -55,6 +55,7 @@ import numpy as np
 import scipy.optimize
 import scipy.stats
 
+from .._threads import one_blas_thread
 from ..errors import ParameterError
 from ..results import Result, json_safe
 from ..synthesis._statespace import abcd, freqresp
@@ -817,6 +818,7 @@ class RobustPerformance(Result):
 
 
 # ------------------------------------------------------------------ driver
+@one_blas_thread
 def robust_performance(result, uncertainty=DEFAULT_UNCERTAINTY, *, samples=DEFAULT_SAMPLES, seed=0, system=None,
                        plant_options=None, band_hz=None, amplification_band_hz=AMPLIFICATION_BAND_HZ,
                        torque_nm=TORQUE_NM, target_db=4.0, confidence=0.95, chunk_size=50, backend="inprocess",

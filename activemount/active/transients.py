@@ -48,6 +48,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._threads import one_blas_thread
 from ..errors import ParameterError, ShapeError, SizeLimitError, SolverError
 from ..mounts.nonlinear import P_ATM
 from ..results import Result, json_safe
@@ -836,6 +837,7 @@ def _controller_of(controller):
                          "(u = K y, positive feedback, named signals) or a DesignResult")
 
 
+@one_blas_thread
 def simulate_loads(system, controller, scenario=None, *, sensors=None, sample_rate_hz=None, delay_samples=1,
                    anti_windup=True, anti_windup_ratio=ANTI_WINDUP_RATIO, limits="device", clip=True,
                    method="tustin"):
