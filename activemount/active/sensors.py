@@ -80,7 +80,7 @@ def _named(sys, signal):
         raise ParameterError(f"sensor statespace: 'signal' must be a signal name (text), got {signal!r}")
     sys = control.ss(sys)
     return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=[signal], outputs=[signal],
-                      states=[f"sensor[{signal}].x{k}" for k in range(sys.nstates)] or None)
+                      states=[f"sensor_{signal}_x{k}" for k in range(sys.nstates)] or None)
 
 
 @dataclass(frozen=True)

@@ -169,7 +169,7 @@ def design_closed_loop(result, name="closed_loop"):
     control.StateSpace
         Inputs the physical exogenous inputs (e.g. ``T``); outputs every plant
         output, then the control inputs ``u`` (e.g. ``engine_u``, the actuator
-        command); states the plant's, the sensors' (``sensor_<signal>_<i>``), then ``controller_<i>``.
+        command); states the plant's, the sensors' (``sensor_<signal>_x<i>``), then ``controller_<i>``.
     """
     import control
 
@@ -185,12 +185,10 @@ def design_closed_loop(result, name="closed_loop"):
     # the loop as built: the design's plant (with the implementation's delay approximation, if any) and the
     # continuous controller reading its sensor models, by signal names
     cl = close_loop(G, result.controller, inputs=list(gp.w_physical), outputs=outs + u, sensors=sensors)
-    used = [s for s in sensors if s in list(result.controller.input_labels)]
-    n_sensor = cl.nstates - G.nstates - result.controller.nstates
-    states = (list(G.state_labels) + [f"sensor_{s}_{i}" for s in used for i in range(n_sensor // max(len(used), 1))]
-              + [f"controller_{i}" for i in range(result.controller.nstates)])
-    if len(states) != cl.nstates:
-        states = None
+    nk = result.controller.nstates
+    # the plant's and the sensors' states keep their names, the controller's are numbered
+    states = ([x.removeprefix("plant.") for x in cl.state_labels[:cl.nstates - nk]]
+              + [f"controller_{i}" for i in range(nk)])
     return control.ss(cl.A, cl.B, cl.C, cl.D, inputs=list(gp.w_physical), outputs=outs + u, states=states, name=name)
 
 

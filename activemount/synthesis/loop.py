@@ -146,7 +146,7 @@ def sensed_plant(plant, sensors):
         row[k:k + q] = c[0]
         extra_C.append(row)
         extra_D.append(d * din)
-        states += [f"sensor[{sig}].x{j}" for j in range(q)]
+        states += [f"sensor_{sig}_x{j}" for j in range(q)]  # legal in FMI names, as every state
         names.append(SENSED_PREFIX + sig)
         k += q
     if blocks:

@@ -245,3 +245,38 @@ def config_header(*, guid, variables, n_u, n_y, n_x, extra=""):
               f"#define AM_B_KIND {c_array([KINDS[v.kind] for v in bools], int)}",
               f"#define AM_B_START {c_array([1 if v.start else 0 for v in bools], int)}"]
     return "\n".join(lines) + "\n" + extra + "\n#endif\n"
+
+
+def matrix_parameters(variables, matrices):
+    """``variables`` with the state-space matrices appended as fixed parameters, the names checked unique.
+
+    Parameters
+    ----------
+    variables : list of Variable
+        The signals and states of the model, in FMU order.
+    matrices : dict
+        Matrix name (``"A"``, ``"B"``, ...) -> 2-D array; entry ``(i, j)`` becomes parameter ``A[i+1,j+1]``.
+
+    Returns
+    -------
+    list of Variable
+        ``variables`` and the parameters.
+
+    Raises
+    ------
+    ParameterError
+        When two signals or states share a name.
+    """
+    import numpy as np
+
+    from ...errors import ParameterError
+
+    vs = list(variables)
+    for mat, M in matrices.items():
+        for (i, j), val in np.ndenumerate(M):
+            vs.append(Variable(f"{mat}[{i + 1},{j + 1}]", "fixed", start=float(val)))
+    names = [v.name for v in vs]
+    if len(set(names)) != len(names):
+        dup = sorted({x for x in names if names.count(x) > 1})
+        raise ParameterError(f"export: signal and state names must be unique in an FMU; repeated: {', '.join(dup)}")
+    return vs

@@ -15,9 +15,7 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
-
-from .description import Variable, config_header
+from .description import Variable, config_header, matrix_parameters
 
 # Internal to the FMU writer (activemount.io.fmu.export_fmu is the public entry point).
 __all__ = []
@@ -49,7 +47,6 @@ def state_names(sys):
 
 def discrete_variables(spec):
     """FMI variables of a discrete controller: inputs, outputs, states, matrix entries."""
-    from ...errors import ParameterError
     from ..exports import discrete_matrices, signal_description, signal_unit
 
     sys = spec.system
@@ -69,14 +66,7 @@ def discrete_variables(spec):
                            dependencies=sorted(deps), discrete=True))
     for j, s in enumerate(states):
         vs.append(Variable(s, "discrete_state", start=0.0, description=f"controller state {j} (x[k], discrete)"))
-    for mat, M in (("A", A), ("B", B), ("C", C), ("D", D)):
-        for (i, j), val in np.ndenumerate(M):
-            vs.append(Variable(f"{mat}[{i + 1},{j + 1}]", "fixed", start=float(val)))
-    names = [v.name for v in vs]
-    if len(set(names)) != len(names):
-        dup = sorted({x for x in names if names.count(x) > 1})
-        raise ParameterError(f"export: signal and state names must be unique in an FMU; repeated: {', '.join(dup)}")
-    return vs
+    return matrix_parameters(vs, dict(A=A, B=B, C=C, D=D))
 
 
 def discrete_sources(spec, variables, guid, step_size_s):

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from .description import Variable, c_array, config_header, derivative_unit
+from .description import Variable, c_array, config_header, derivative_unit, matrix_parameters
 
 # Internal to the FMU writer (activemount.io.fmu.export_fmu is the public entry point).
 __all__ = []
@@ -107,16 +107,7 @@ def linear_variables(spec):
         vs.append(Variable(f"der({s})", "derivative", derivative_of=first_state + j,
                            unit=derivative_unit(unit, dimensionless=s.endswith("_scaled") or s.startswith(
                                "controller_")), description=f"time derivative of {s}"))
-    for mat, M in (("A", A), ("B", B), ("C", C), ("D", D)):
-        for (i, j), val in np.ndenumerate(M):
-            vs.append(Variable(f"{mat}[{i + 1},{j + 1}]", "fixed", start=float(val)))
-    names = [v.name for v in vs]
-    if len(set(names)) != len(names):
-        from ...errors import ParameterError
-
-        dup = sorted({x for x in names if names.count(x) > 1})
-        raise ParameterError(f"export: signal and state names must be unique in an FMU; repeated: {', '.join(dup)}")
-    return vs
+    return matrix_parameters(vs, dict(A=A, B=B, C=C, D=D))
 
 
 def linear_sources(spec, variables, guid, step_size_s):
